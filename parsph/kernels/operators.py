@@ -1,0 +1,216 @@
+"""Discrete SPH operators of thesis Sec. 4.1 over a CSR neighbour list.
+
+All functions take positions ``x`` of owned + ghost particles, the particle volumes
+``vol = m/rho`` and the neighbour list ``(indptr, indices)`` whose rows are the owned particles;
+they return values for the owned particles only.  ``h`` is the smoothing length and
+``dim`` the spatial dimension (for the kernel normalisation).
+
+* :func:`shepard`             S_a = sum_b V_b W_ab, self term included           (Eq. 4.23)
+* :func:`shepard_interpolate` Phi_a = (1/S_a) sum_b V_b Phi_b W_ab                 (Eq. 4.24)
+* :func:`correction_matrix`   L_a of Eqs. 4.25-4.27
+* :func:`gradient`            grad Phi_a = sum_b V_b (Phi_b - Phi_a) L_a grad W_ab (Eqs. 4.13, 4.26)
+* :func:`laplacian_arith`     div(kappa/rho grad Phi), arithmetic mean of kappa    (Eq. 4.16)
+* :func:`laplacian_harm`      the same with the harmonic mean 4 ka kb/(ka+kb)      (Eq. 4.17)
+* :func:`laplacian_rho`       div(1/rho grad Phi)                                   (Eq. 4.18)
+* :func:`f_ab`                F_ab = r_ab . grad W_ab / (r_ab^2 + 0.01 h^2)        (Eq. 4.19)
+
+Because ``dW/dr <= 0``, F_ab <= 0, and the sums of Eqs. 4.16-4.18 written with
+``(Phi_a - Phi_b) F_ab`` are the Laplacian with its proper sign.
+
+Tensor order in Eq. 4.27: the correction matrix is taken as
+``L = (sum_b V_b grad W_ab (x) (r_b - r_a))^-1`` so that the corrected gradient
+``L grad W_ab`` satisfies Eq. 4.25, ``sum_b V_b (r_b - r_a) (x) (L grad W_ab) = I``, and the
+gradient of a linear field is exact on any particle arrangement, free surfaces included.
+Where the moment matrix is singular (fewer than four non-coplanar neighbours) L is the
+identity.
+"""
+import math
+
+import numpy as np
+
+from ..jit import njit, prange
+from .wendland import alpha, w, dw
+
+
+@njit
+def f_ab(r, dwdr, h):
+    """F_ab of Eq. 4.19 given r_ab and dW/dr: r_ab . grad W_ab = r_ab dW/dr."""
+    return r * dwdr / (r * r + 0.01 * h * h)
+
+
+@njit(parallel=True)
+def shepard(x, vol, indptr, indices, h, dim):
+    n = indptr.shape[0] - 1
+    a = alpha(h, dim)
+    w0 = w(0.0, h, a)
+    out = np.empty(n)
+    for i in prange(n):
+        s = vol[i] * w0
+        for p in range(indptr[i], indptr[i + 1]):
+            j = indices[p]
+            dx = x[i, 0] - x[j, 0]
+            dy = x[i, 1] - x[j, 1]
+            dz = x[i, 2] - x[j, 2]
+            s += vol[j] * w(math.sqrt(dx * dx + dy * dy + dz * dz), h, a)
+        out[i] = s
+    return out
+
+
+@njit(parallel=True)
+def shepard_interpolate(x, vol, phi, indptr, indices, h, dim):
+    n = indptr.shape[0] - 1
+    a = alpha(h, dim)
+    w0 = w(0.0, h, a)
+    out = np.empty(n)
+    for i in prange(n):
+        s = vol[i] * w0
+        acc = vol[i] * w0 * phi[i]
+        for p in range(indptr[i], indptr[i + 1]):
+            j = indices[p]
+            dx = x[i, 0] - x[j, 0]
+            dy = x[i, 1] - x[j, 1]
+            dz = x[i, 2] - x[j, 2]
+            wij = vol[j] * w(math.sqrt(dx * dx + dy * dy + dz * dz), h, a)
+            s += wij
+            acc += wij * phi[j]
+        out[i] = acc / s
+    return out
+
+
+@njit
+def _inv3(m, out):
+    """Inverse of a 3x3 matrix into ``out``; identity (and False) when near-singular."""
+    c00 = m[1, 1] * m[2, 2] - m[1, 2] * m[2, 1]
+    c01 = m[1, 2] * m[2, 0] - m[1, 0] * m[2, 2]
+    c02 = m[1, 0] * m[2, 1] - m[1, 1] * m[2, 0]
+    det = m[0, 0] * c00 + m[0, 1] * c01 + m[0, 2] * c02
+    scale = 0.0
+    for r in range(3):
+        for c in range(3):
+            scale = max(scale, abs(m[r, c]))
+    if scale == 0.0 or abs(det) < 1e-6 * scale * scale * scale:
+        for r in range(3):
+            for c in range(3):
+                out[r, c] = 1.0 if r == c else 0.0
+        return False
+    inv = 1.0 / det
+    out[0, 0] = c00 * inv
+    out[1, 0] = c01 * inv
+    out[2, 0] = c02 * inv
+    out[0, 1] = (m[0, 2] * m[2, 1] - m[0, 1] * m[2, 2]) * inv
+    out[1, 1] = (m[0, 0] * m[2, 2] - m[0, 2] * m[2, 0]) * inv
+    out[2, 1] = (m[0, 1] * m[2, 0] - m[0, 0] * m[2, 1]) * inv
+    out[0, 2] = (m[0, 1] * m[1, 2] - m[0, 2] * m[1, 1]) * inv
+    out[1, 2] = (m[0, 2] * m[1, 0] - m[0, 0] * m[1, 2]) * inv
+    out[2, 2] = (m[0, 0] * m[1, 1] - m[0, 1] * m[1, 0]) * inv
+    return True
+
+
+@njit(parallel=True)
+def correction_matrix(x, vol, indptr, indices, h, dim):
+    """L_a of Eq. 4.27 (tensor order as in the module docstring), shape (n, 3, 3)."""
+    n = indptr.shape[0] - 1
+    a = alpha(h, dim)
+    out = np.empty((n, 3, 3))
+    for i in prange(n):
+        m = np.zeros((3, 3))
+        for p in range(indptr[i], indptr[i + 1]):
+            j = indices[p]
+            d0 = x[i, 0] - x[j, 0]
+            d1 = x[i, 1] - x[j, 1]
+            d2 = x[i, 2] - x[j, 2]
+            r = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+            if r == 0.0:
+                continue
+            g = vol[j] * dw(r, h, a) / r  # grad W_ab = (x_a - x_b) * dW/dr / r
+            ga0, ga1, ga2 = g * d0, g * d1, g * d2
+            # (x_b - x_a) = -(d0, d1, d2)
+            m[0, 0] -= ga0 * d0
+            m[0, 1] -= ga0 * d1
+            m[0, 2] -= ga0 * d2
+            m[1, 0] -= ga1 * d0
+            m[1, 1] -= ga1 * d1
+            m[1, 2] -= ga1 * d2
+            m[2, 0] -= ga2 * d0
+            m[2, 1] -= ga2 * d1
+            m[2, 2] -= ga2 * d2
+        _inv3(m, out[i])
+    return out
+
+
+@njit(parallel=True)
+def gradient(x, vol, phi, indptr, indices, h, dim, L):
+    """grad Phi_a = sum_b V_b (Phi_b - Phi_a) L_a grad W_ab (Eqs. 4.13, 4.26).
+
+    Pass ``L`` from :func:`correction_matrix`, or an array of shape (0, 3, 3) for the
+    uncorrected gradient.
+    """
+    n = indptr.shape[0] - 1
+    a = alpha(h, dim)
+    corrected = L.shape[0] == n and n > 0
+    out = np.zeros((n, 3))
+    for i in prange(n):
+        g0 = 0.0
+        g1 = 0.0
+        g2 = 0.0
+        for p in range(indptr[i], indptr[i + 1]):
+            j = indices[p]
+            d0 = x[i, 0] - x[j, 0]
+            d1 = x[i, 1] - x[j, 1]
+            d2 = x[i, 2] - x[j, 2]
+            r = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+            if r == 0.0:
+                continue
+            c = vol[j] * (phi[j] - phi[i]) * dw(r, h, a) / r
+            g0 += c * d0
+            g1 += c * d1
+            g2 += c * d2
+        if corrected:
+            for k in range(3):
+                out[i, k] = L[i, k, 0] * g0 + L[i, k, 1] * g1 + L[i, k, 2] * g2
+        else:
+            out[i, 0] = g0
+            out[i, 1] = g1
+            out[i, 2] = g2
+    return out
+
+
+@njit(parallel=True)
+def _laplacian(x, vol, rho, kappa, phi, indptr, indices, h, dim, mode):
+    n = indptr.shape[0] - 1
+    a = alpha(h, dim)
+    out = np.zeros(n)
+    for i in prange(n):
+        acc = 0.0
+        for p in range(indptr[i], indptr[i + 1]):
+            j = indices[p]
+            d0 = x[i, 0] - x[j, 0]
+            d1 = x[i, 1] - x[j, 1]
+            d2 = x[i, 2] - x[j, 2]
+            r = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+            fab = f_ab(r, dw(r, h, a), h)
+            if mode == 0:    # Eq. 4.16
+                coef = (kappa[i] + kappa[j]) / rho[i]
+            elif mode == 1:  # Eq. 4.17
+                s = kappa[i] + kappa[j]
+                coef = 4.0 * kappa[i] * kappa[j] / s / rho[i] if s != 0.0 else 0.0
+            else:            # Eq. 4.18
+                coef = 4.0 / (rho[i] + rho[j])
+            acc += vol[j] * coef * (phi[i] - phi[j]) * fab
+        out[i] = acc
+    return out
+
+
+def laplacian_arith(x, vol, rho, kappa, phi, indptr, indices, h, dim=3):
+    """div(kappa/rho grad Phi) with the arithmetic mean of kappa (Eq. 4.16)."""
+    return _laplacian(x, vol, rho, kappa, phi, indptr, indices, h, dim, 0)
+
+
+def laplacian_harm(x, vol, rho, kappa, phi, indptr, indices, h, dim=3):
+    """div(kappa/rho grad Phi) with the harmonic mean 4 ka kb/(ka + kb) (Eq. 4.17)."""
+    return _laplacian(x, vol, rho, kappa, phi, indptr, indices, h, dim, 1)
+
+
+def laplacian_rho(x, vol, rho, phi, indptr, indices, h, dim=3):
+    """div(1/rho grad Phi) (Eq. 4.18)."""
+    return _laplacian(x, vol, rho, rho, phi, indptr, indices, h, dim, 2)

@@ -1,0 +1,19 @@
+"""Physics terms by name.  A scene declares the names it needs; only those are assembled."""
+from ..errors import InputError
+from .base import Context, Term  # noqa: F401
+from .heat import HeatConduction
+
+REGISTRY = {cls.name: cls for cls in (HeatConduction,)}
+
+
+def build_terms(scene):
+    """The term objects of the scene's declared physics, in declaration order."""
+    terms = []
+    for name in scene.physics:
+        if name not in REGISTRY:
+            raise InputError("physics", f"names among {sorted(REGISTRY)}", repr(name))
+        terms.append(REGISTRY[name](scene))
+    for term in terms:
+        for b in scene.blocks:
+            b.material.check(term.material_properties, term.name, f"block '{b.name}'")
+    return terms

@@ -1,0 +1,334 @@
+"""Scene declaration: what a case file builds.
+
+A case file defines ``PARAMETERS`` (a dict of names a user may override with ``--set``) and
+``build(p)``, which returns a :class:`Scene`.  A scene holds particle blocks (a shape filled on
+the global lattice of spacing ``dx``, with a species and a material), the periodic axes, the
+physics by name, the numerical parameters and run control, and the metrics it reports::
+
+    scene = Scene("heat_cube", physics=["heat"], dx=p.dx, end_time=0.02,
+                  domain=((-w, -w, -w), (L + w, L + w, L + w)))
+    scene.add("body", Box((0, 0, 0), (L, L, L)), species="solid", material=unit, T=initial)
+    scene.add("walls", Box(lo, hi) - Box((0, 0, 0), (L, L, L)), species="wall", material=unit, T=0.0)
+    scene.report = report          # report(run) -> {"metrics": ..., "reference": ..., "errors": ...}
+
+Particles sit at ``domain_lo + (i + 1/2) dx`` so that blocks that touch tile without gaps and
+without overlap.  The framework generates the particles, checks the scene (unknown physics,
+missing material properties, dx <= 0, particles outside the domain, overlapping blocks) and
+owns the time loop.
+"""
+import numpy as np
+
+from .errors import InputError
+from .materials import Material
+
+SPECIES = {"liquid": 0, "fluid": 0, "solid": 1, "wall": 2}
+SPECIES_NAMES = {0: "liquid", 1: "solid", 2: "wall"}
+
+
+# --------------------------------------------------------------------------- shapes
+class Shape:
+    """A region of space: ``contains(x)`` for an (n, 3) array, and a bounding box."""
+
+    def contains(self, x):
+        raise NotImplementedError
+
+    def bounds(self):
+        raise NotImplementedError
+
+    def __sub__(self, other):
+        return Difference(self, other)
+
+    def __or__(self, other):
+        return Union(self, other)
+
+
+class Box(Shape):
+    def __init__(self, lo, hi):
+        self.lo = np.asarray(lo, float)
+        self.hi = np.asarray(hi, float)
+        if self.lo.shape != (3,) or self.hi.shape != (3,) or np.any(self.hi <= self.lo):
+            raise InputError("Box", "lo and hi of three coordinates with hi > lo", (lo, hi))
+
+    def contains(self, x):
+        return np.all((x >= self.lo) & (x <= self.hi), axis=1)
+
+    def bounds(self):
+        return self.lo, self.hi
+
+
+class Sphere(Shape):
+    def __init__(self, center, radius):
+        self.c = np.asarray(center, float)
+        self.r = float(radius)
+        if self.r <= 0:
+            raise InputError("Sphere.radius", "a positive number", radius)
+
+    def contains(self, x):
+        return np.sum((x - self.c) ** 2, axis=1) <= self.r ** 2
+
+    def bounds(self):
+        return self.c - self.r, self.c + self.r
+
+
+class Cylinder(Shape):
+    """A solid cylinder of ``radius`` whose axis runs from ``p0`` to ``p1``."""
+
+    def __init__(self, p0, p1, radius):
+        self.p0 = np.asarray(p0, float)
+        self.p1 = np.asarray(p1, float)
+        self.r = float(radius)
+        self.axis = self.p1 - self.p0
+        self.len = float(np.linalg.norm(self.axis))
+        if self.r <= 0 or self.len <= 0:
+            raise InputError("Cylinder", "radius > 0 and p1 != p0", (p0, p1, radius))
+        self.axis /= self.len
+
+    def contains(self, x):
+        d = x - self.p0
+        s = d @ self.axis
+        radial = np.sum(d ** 2, axis=1) - s ** 2
+        return (s >= 0) & (s <= self.len) & (radial <= self.r ** 2)
+
+    def bounds(self):
+        lo = np.minimum(self.p0, self.p1) - self.r
+        hi = np.maximum(self.p0, self.p1) + self.r
+        return lo, hi
+
+
+class SDF(Shape):
+    """Any region given by a signed distance (or any function negative inside) on a box."""
+
+    def __init__(self, fn, lo, hi):
+        self.fn = fn
+        self.box = Box(lo, hi)
+
+    def contains(self, x):
+        return self.box.contains(x) & (np.asarray(self.fn(x)) <= 0)
+
+    def bounds(self):
+        return self.box.bounds()
+
+
+class Mask(Shape):
+    """Any region given by a boolean function of the (n, 3) positions, on a box."""
+
+    def __init__(self, fn, lo, hi):
+        self.fn = fn
+        self.box = Box(lo, hi)
+
+    def contains(self, x):
+        return self.box.contains(x) & np.asarray(self.fn(x), bool)
+
+    def bounds(self):
+        return self.box.bounds()
+
+
+class Difference(Shape):
+    def __init__(self, a, b):
+        self.a, self.b = a, b
+
+    def contains(self, x):
+        return self.a.contains(x) & ~self.b.contains(x)
+
+    def bounds(self):
+        return self.a.bounds()
+
+
+class Union(Shape):
+    def __init__(self, a, b):
+        self.a, self.b = a, b
+
+    def contains(self, x):
+        return self.a.contains(x) | self.b.contains(x)
+
+    def bounds(self):
+        (l1, h1), (l2, h2) = self.a.bounds(), self.b.bounds()
+        return np.minimum(l1, l2), np.maximum(h1, h2)
+
+
+# --------------------------------------------------------------------------- blocks
+class Block:
+    """A shape filled with particles of one species and material, with initial fields.
+
+    ``initial`` maps a field name to a number or a function of the (n, 3) positions.
+    """
+
+    def __init__(self, name, shape, species, material, initial):
+        if species not in SPECIES:
+            raise InputError(f"block '{name}'.species", f"one of {sorted(SPECIES)}", repr(species))
+        if not isinstance(material, Material):
+            raise InputError(f"block '{name}'.material", "a parsph.materials.Material", type(material).__name__)
+        self.name = name
+        self.shape = shape
+        self.species = species
+        self.species_id = SPECIES[species]
+        self.material = material
+        self.initial = dict(initial)
+
+
+# --------------------------------------------------------------------------- scene
+class Scene:
+    """The declaration of one simulation.
+
+    Numerical parameters: ``dx`` (particle spacing), ``h_over_dx`` (smoothing length in units
+    of dx, default 1.2), ``cfl`` (the factor of Eq. 4.66, default 0.25), ``dim`` (3).
+    Run control: ``end_time``, ``max_steps`` (total step count, optional), ``output_every``
+    (simulated time between ParaView outputs; ``None`` writes the first and last state only),
+    ``output_fields`` (fields written besides positions; default: every field the physics
+    declares), ``checkpoint_every`` (steps, 0 = only at the end), ``checkpoint_wall`` (seconds
+    of wall time, 0 = off), ``checkpoint_keep`` (how many step checkpoints to keep),
+    ``progress_every`` (seconds between progress lines).
+    Decomposition: ``slab_axis`` (None = the longest axis), ``rebalance_threshold`` (0.10).
+    """
+
+    RUN_CONTROL = ("dx", "h_over_dx", "cfl", "end_time", "max_steps", "output_every",
+                   "checkpoint_every", "checkpoint_wall", "checkpoint_keep", "progress_every",
+                   "slab_axis", "rebalance_threshold", "dt")
+
+    def __init__(self, name, *, physics, dx, end_time, h_over_dx=1.2, cfl=0.25, dim=3,
+                 domain=None, periodic=(), max_steps=None, output_every=None, output_fields=None,
+                 checkpoint_every=0, checkpoint_wall=0.0, checkpoint_keep=2, progress_every=5.0,
+                 slab_axis=None, rebalance_threshold=0.10, dt=None, description=""):
+        self.name = str(name)
+        self.physics = list(physics)
+        self.dx = dx
+        self.h_over_dx = h_over_dx
+        self.cfl = cfl
+        self.dim = dim
+        self.domain = domain
+        self.periodic = tuple(periodic)
+        self.end_time = end_time
+        self.max_steps = max_steps
+        self.output_every = output_every
+        self.output_fields = output_fields
+        self.checkpoint_every = checkpoint_every
+        self.checkpoint_wall = checkpoint_wall
+        self.checkpoint_keep = checkpoint_keep
+        self.progress_every = progress_every
+        self.slab_axis = slab_axis
+        self.rebalance_threshold = rebalance_threshold
+        self.dt = dt
+        self.description = description
+        self.blocks = []
+        self.report = None  # report(run) -> dict(metrics=..., reference=..., errors=...)
+
+    # ---- declaration
+    def add(self, name, shape, *, species, material, **initial):
+        if any(b.name == name for b in self.blocks):
+            raise InputError(f"block '{name}'", "a unique block name", "a duplicate")
+        self.blocks.append(Block(name, shape, species, material, initial))
+        return self
+
+    @property
+    def h(self):
+        return self.h_over_dx * self.dx
+
+    @property
+    def r_max(self):
+        return 2.0 * self.h  # Wendland C2 support (Eq. 4.21)
+
+    # ---- checks that need no particles
+    def check(self):
+        if not isinstance(self.dx, (int, float)) or not np.isfinite(self.dx) or self.dx <= 0:
+            raise InputError("dx", "a particle spacing > 0", self.dx)
+        if not (self.h_over_dx > 0):
+            raise InputError("h_over_dx", "a number > 0", self.h_over_dx)
+        if not (self.cfl > 0):
+            raise InputError("cfl", "a number > 0", self.cfl)
+        if self.dim != 3:
+            raise InputError("dim", "3 (one- and two-dimensional scenes are not supported yet)", self.dim)
+        if self.end_time is None or not (self.end_time > 0):
+            raise InputError("end_time", "a simulated end time > 0", self.end_time)
+        for ax in self.periodic:
+            if ax not in (0, 1, 2):
+                raise InputError("periodic", "axes among 0, 1, 2", self.periodic)
+        if self.periodic and self.domain is None:
+            raise InputError("domain", "an explicit domain (lo, hi) when an axis is periodic", None)
+        if self.slab_axis not in (None, 0, 1, 2):
+            raise InputError("slab_axis", "None or one of 0, 1, 2", self.slab_axis)
+        if not self.blocks:
+            raise InputError("blocks", "at least one particle block (scene.add)", "none")
+        if self.dt is not None and not (self.dt > 0):
+            raise InputError("dt", "None or a fixed time step > 0", self.dt)
+
+    # ---- particle generation (every rank generates the same lattice)
+    def lattice_origin(self):
+        if self.domain is not None:
+            return np.asarray(self.domain[0], float)
+        lo = np.min([b.shape.bounds()[0] for b in self.blocks], axis=0)
+        return lo
+
+    def generate(self):
+        """Positions, block index and species of all particles, checked.
+
+        Returns a dict with ``x`` (n, 3), ``block`` (n,), ``species`` (n,) in block order.
+        """
+        self.check()
+        dx = float(self.dx)
+        origin = self.lattice_origin()
+        xs, blocks = [], []
+        for bi, b in enumerate(self.blocks):
+            lo, hi = b.shape.bounds()
+            i0 = np.floor((np.asarray(lo) - origin) / dx - 0.5).astype(int)
+            i1 = np.ceil((np.asarray(hi) - origin) / dx - 0.5).astype(int)
+            axes = [origin[d] + (np.arange(i0[d], i1[d] + 1) + 0.5) * dx for d in range(3)]
+            pts = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+            pts = pts[b.shape.contains(pts)]
+            if len(pts) == 0:
+                raise InputError(f"block '{b.name}'", "a shape that holds at least one particle "
+                                 f"at dx = {dx:g}", "an empty block")
+            xs.append(pts)
+            blocks.append(np.full(len(pts), bi, np.int32))
+        x = np.concatenate(xs)
+        block = np.concatenate(blocks)
+        species = np.array([b.species_id for b in self.blocks], np.int8)[block]
+        self._check_domain(x, block)
+        self._check_overlap(xs)
+        return dict(x=x, block=block, species=species)
+
+    def domain_bounds(self, x=None):
+        if self.domain is not None:
+            return np.asarray(self.domain[0], float), np.asarray(self.domain[1], float)
+        lo = x.min(axis=0) - 0.5 * self.dx
+        hi = x.max(axis=0) + 0.5 * self.dx
+        return lo, hi
+
+    def _check_domain(self, x, block):
+        if self.domain is None:
+            return
+        lo, hi = self.domain_bounds()
+        if np.any(hi <= lo):
+            raise InputError("domain", "(lo, hi) with hi > lo on every axis", self.domain)
+        out = np.any((x < lo) | (x > hi), axis=1)
+        for ax in self.periodic:  # the periodic end face itself belongs to the next period
+            out |= x[:, ax] >= hi[ax]
+        if out.any():
+            i = int(np.argmax(out))
+            raise InputError(f"block '{self.blocks[block[i]].name}'",
+                             f"particles inside the domain {lo.tolist()} .. {hi.tolist()}",
+                             f"{int(out.sum())} particles outside, e.g. at {x[i].tolist()}")
+
+    def _check_overlap(self, xs):
+        from scipy.spatial import cKDTree
+
+        tol = 0.5 * float(self.dx)
+        for i in range(len(xs)):
+            li, hi_ = xs[i].min(axis=0) - tol, xs[i].max(axis=0) + tol
+            tree = None
+            for j in range(i + 1, len(xs)):
+                cand = xs[j][np.all((xs[j] >= li) & (xs[j] <= hi_), axis=1)]
+                if len(cand) == 0:
+                    continue
+                tree = tree or cKDTree(xs[i])
+                d, _ = tree.query(cand, k=1, distance_upper_bound=tol)
+                n = int(np.sum(np.isfinite(d)))
+                if n:
+                    raise InputError(f"blocks '{self.blocks[i].name}' and '{self.blocks[j].name}'",
+                                     "blocks that do not overlap",
+                                     f"{n} particles closer than dx/2 to the other block")
+
+    def summary_lines(self):
+        lines = [f"scene {self.name}: physics = {', '.join(self.physics) or '(none)'}",
+                 f"  dx = {self.dx:g}, h = {self.h:g} ({self.h_over_dx:g} dx), r_max = {self.r_max:g}, "
+                 f"cfl = {self.cfl:g}"]
+        return lines

@@ -1,0 +1,528 @@
+"""The run: set-up from a scene or a checkpoint, the time loop, output, checkpoints, summary.
+
+The framework owns everything a case file does not declare: particle generation and layout,
+the neighbour list, ghost refreshes for the fields each term reads, the time step (the minimum
+of the declared terms' limits times the CFL factor, Eq. 4.66), ParaView output, checkpoints
+(at the end, every N steps, every T seconds of wall time and on SIGTERM), the progress line
+and ``summary.json``.
+"""
+import glob
+import json
+import os
+import signal
+import time
+
+import numpy as np
+
+from . import __version__
+from .decomposition import Reducer, SlabDecomposition
+from .errors import InputError, SimulationError
+from .io import XdmfSeries, read_attrs, read_rows, write_snapshot
+from .io.log import get_logger
+from .kernels import NeighbourList
+from .particles import Particles
+from .physics import Context, build_terms
+from .scene import SPECIES_NAMES
+from .timing import Timers, read_steal, steal_percent
+
+SIGTERM_EXIT = 143
+
+
+class Prepared:
+    """Everything checked before the first step (no file written, no collective call)."""
+
+    def __init__(self, scene, params, case_path, restart=None):
+        self.scene = scene
+        self.params = params
+        self.case_path = case_path
+        self.terms = build_terms(scene)
+        self.generated = scene.generate()
+        self.fields = {}
+        for term in self.terms:
+            self.fields.update(term.fields)
+        self._check_initial()
+        if scene.dt is None and not self.terms:
+            raise InputError("dt", "a fixed time step (scene dt) when no declared physics limits it",
+                             None)
+        self.restart = None
+        self.restart_attrs = None
+        if restart is not None:
+            self._check_restart(restart)
+
+    def _check_initial(self):
+        for b in self.scene.blocks:
+            for f in b.initial:
+                if f not in self.fields:
+                    raise InputError(f"block '{b.name}'.{f}",
+                                     f"an initial value of a field of the declared physics "
+                                     f"({', '.join(sorted(self.fields)) or 'none'})", "an unknown field")
+        for term in self.terms:
+            for f in getattr(term, "initial_required", ()):
+                for b in self.scene.blocks:
+                    if f not in b.initial:
+                        raise InputError(f"block '{b.name}'.{f}",
+                                         f"an initial value (physics '{term.name}' evolves {f})", "none")
+
+    def _check_restart(self, path):
+        if os.path.isdir(path):
+            path = os.path.join(path, "checkpoints", "latest.h5")
+        try:
+            attrs = read_attrs(path)
+        except (OSError, KeyError, ValueError) as exc:
+            raise InputError("--restart", "a readable parsph checkpoint (HDF5)", f"{path!r}: {exc}") from exc
+        if attrs.get("kind") != "checkpoint":
+            raise InputError("--restart", "a checkpoint (checkpoints/*.h5), not an output snapshot", path)
+        if attrs.get("case") != self.scene.name:
+            raise InputError("--restart", f"a checkpoint of case '{self.scene.name}'",
+                             f"one of case '{attrs.get('case')}'")
+        need = set(self.fields) | {"x", "gid", "species", "block", "vol"}
+        missing = need - set(attrs["fields"])
+        if missing:
+            raise InputError("--restart", f"a checkpoint holding the fields {sorted(need)}",
+                             f"one without {sorted(missing)}")
+        self.restart = path
+        self.restart_attrs = attrs
+
+    # ---- what `info` prints
+    def describe(self, ranks=1):
+        s = self.scene
+        g = self.generated
+        lines = s.summary_lines()
+        lo, hi = s.domain_bounds(g["x"])
+        lines.append(f"  domain = {np.round(lo, 12).tolist()} .. {np.round(hi, 12).tolist()}, "
+                     f"periodic axes = {list(s.periodic) or 'none'}")
+        n = len(g["x"])
+        lines.append(f"  particles = {n}")
+        for sid, name in SPECIES_NAMES.items():
+            c = int(np.sum(g["species"] == sid))
+            if c:
+                lines.append(f"    {name:7s} {c}")
+        for bi, b in enumerate(s.blocks):
+            lines.append(f"    block '{b.name}': {int(np.sum(g['block'] == bi))} {b.species} "
+                         f"particles, material {b.material!r}")
+        p = Particles()
+        for name, (dt, comps) in self.fields.items():
+            p.add_field(name, dt, comps)
+        bpp = p.bytes_per_particle()
+        nbrs = 4.0 / 3.0 * np.pi * (s.r_max / s.dx) ** 3
+        ghost_frac = 0.15 if ranks > 1 else 0.05
+        mem = n * (bpp * (1 + ghost_frac) + nbrs * 4 + 8 + 3 * 8)
+        lines.append(f"  fields = {', '.join(p.fields)} ({bpp} bytes/particle); about "
+                     f"{nbrs:.0f} neighbours each")
+        lines.append(f"  estimated memory = {mem / 2**20:.1f} MiB in all ({mem / ranks / 2**20:.1f} MiB "
+                     f"per rank on {ranks} rank{'s' if ranks > 1 else ''})")
+        out_fields = output_fields(s, self.terms)
+        if s.output_every:
+            n_out = int(np.floor(s.end_time / s.output_every + 1e-9)) + 1
+            lines.append(f"  output: every {s.output_every:g} s of simulated time ({n_out} outputs), "
+                         f"fields x, {', '.join(out_fields) or '-'}")
+        else:
+            lines.append(f"  output: first and last state, fields x, {', '.join(out_fields) or '-'}")
+        ck = ["at the end", "on SIGTERM"]
+        if s.checkpoint_every:
+            ck.insert(0, f"every {s.checkpoint_every} steps")
+        if s.checkpoint_wall:
+            ck.insert(0, f"every {s.checkpoint_wall:g} s of wall time")
+        lines.append(f"  checkpoints: {', '.join(ck)} (keep {s.checkpoint_keep})")
+        lines.append(f"  end time = {s.end_time:g} s" + (f", max steps = {s.max_steps}" if s.max_steps else ""))
+        dt = self.estimate_dt()
+        if np.isfinite(dt):
+            lines.append(f"  time step (initial estimate) = {dt:.4g} s, about "
+                         f"{int(np.ceil(s.end_time / dt))} steps")
+        return "\n".join(lines)
+
+    def estimate_dt(self):
+        if self.scene.dt is not None:
+            return float(self.scene.dt)
+        p = self.initial_particles(0, 1)
+        lim = min([t.dt_limit(p) for t in self.terms] + [np.inf])
+        return self.scene.cfl * lim
+
+    def initial_particles(self, rank, size):
+        """This rank's even share of the generated particles, with every field initialised."""
+        g = self.generated
+        n = len(g["x"])
+        lo, hi = rank * n // size, (rank + 1) * n // size
+        p = Particles()
+        for name, (dt, comps) in self.fields.items():
+            p.add_field(name, dt, comps)
+        data = {k: np.zeros((hi - lo,) + v.shape[1:], dtype=v.dtype) for k, v in p.fields.items()}
+        data["x"] = g["x"][lo:hi]
+        data["gid"] = np.arange(lo, hi, dtype=np.int64)
+        data["species"] = g["species"][lo:hi]
+        data["block"] = g["block"][lo:hi]
+        data["vol"] = np.full(hi - lo, float(self.scene.dx) ** self.scene.dim)
+        p.set_owned(data)
+        for term in self.terms:
+            term.initialise(p, self.scene)
+        x = p.owned("x")
+        blocks = p.owned("block")
+        for bi, b in enumerate(self.scene.blocks):
+            sel = blocks == bi
+            for f, val in b.initial.items():
+                v = val(x[sel]) if callable(val) else val
+                p.owned(f)[sel] = v
+        return p
+
+
+def output_fields(scene, terms):
+    if scene.output_fields is not None:
+        return list(scene.output_fields)
+    out = []
+    for t in terms:
+        out += [f for f in t.output if f not in out]
+    return out
+
+
+class RunView:
+    """What a case's ``report(run)`` sees: owned values and global reductions, no MPI."""
+
+    def __init__(self, sim):
+        self._sim = sim
+        self.t = sim.t
+        self.step = sim.step
+        self.scene = sim.scene
+        self.params = sim.params
+        red = sim.reducer
+        self.sum, self.max, self.min = red.sum, red.max, red.min
+
+    def field(self, name, species=None):
+        p = self._sim.particles
+        v = p.owned(name)
+        if species is None:
+            return v
+        return v[p.owned("species") == _species_id(species)]
+
+    def x(self, species=None):
+        return self.field("x", species)
+
+    def count(self, species=None):
+        return self._sim.reducer.isum(len(self.field("gid", species)))
+
+
+def _species_id(name):
+    from .scene import SPECIES
+
+    return SPECIES[name]
+
+
+class Simulation:
+    def __init__(self, prepared, comm, out_dir, quiet=False, argv=None):
+        self.prep = prepared
+        self.scene = prepared.scene
+        self.params = prepared.params
+        self.terms = prepared.terms
+        self.comm = comm
+        self.rank = comm.Get_rank()
+        self.size = comm.Get_size()
+        self.reducer = Reducer(comm)
+        self.out_dir = out_dir
+        self.ckpt_dir = os.path.join(out_dir, "checkpoints")
+        self.quiet = quiet
+        self.argv = list(argv or [])
+        self.log = get_logger()
+        self.timers = Timers()
+        self.t = 0.0
+        self.step = 0
+        self.dt = np.nan
+        self.output_index = 0
+        self.next_output = 0.0
+        self.sigterm = False
+        self.moves = any(t.moves_particles for t in self.terms)
+        self._setup()
+
+    # ------------------------------------------------------------------ set-up
+    def _setup(self):
+        s = self.scene
+        lo, hi = s.domain_bounds(self.prep.generated["x"])
+        self.decomp = SlabDecomposition(self.comm, lo, hi, s.periodic, s.slab_axis, s.r_max,
+                                        s.rebalance_threshold, self.timers)
+        prep = self.prep
+        if prep.restart is None:
+            self.particles = prep.initial_particles(self.rank, self.size)
+            self.decomp.distribute(self.particles)
+            self.restarted_from = None
+        else:
+            a = prep.restart_attrs
+            same = a["ranks"] == self.size
+            names = list(self._state_fields())
+            self.particles = prep.initial_particles(self.rank, self.size)  # allocates fields
+            data = read_rows(prep.restart, self.comm, names, same)
+            self.particles.set_owned({k: data[k] for k in self.particles.fields})
+            self.decomp.distribute(self.particles, cuts=a["cuts"] if same else None)
+            self.t = float(a["t"])
+            self.step = int(a["step"])
+            self.output_index = int(a["output_index"])
+            self.next_output = float(a["next_output"])
+            self.restarted_from = prep.restart
+        self.neighbours = None
+        self._nbr_version = -1
+        self.ctx = Context(self.particles, None, s, self.timers)
+        self.n_global = self.reducer.isum(self.particles.n_own)
+        self.series = XdmfSeries(self.comm, self.out_dir, output_fields(s, self.terms))
+        if self.restarted_from is not None:
+            self.series.entries = self._restore_series()
+
+    def _state_fields(self):
+        return list(self.particles.fields) if hasattr(self, "particles") else \
+            ["x", "gid", "species", "block", "vol"] + list(self.prep.fields)
+
+    def _restore_series(self):
+        """Rebuild the XDMF entry list from the output files already on disk (before t)."""
+        entries = []
+        for path in sorted(glob.glob(os.path.join(self.out_dir, "particles_*.h5"))):
+            try:
+                a = read_attrs(path)
+            except (OSError, KeyError):
+                continue
+            if a.get("time", np.inf) <= self.t + 1e-15:
+                fields = a["fields"]
+                spec = {k: (np.dtype(dt), 1 if len(shape) == 1 else shape[1])
+                        for k, (dt, shape) in fields.items() if k != "x"}
+                entries.append((a["time"], os.path.basename(path), fields["x"][1][0], spec))
+        return entries
+
+    def _neighbours(self):
+        if self._nbr_version != self.decomp.version:
+            with self.timers("neighbours"):
+                p = self.particles
+                self.neighbours = NeighbourList(p["x"], p.n_own, self.scene.r_max)
+            self._nbr_version = self.decomp.version
+            self.ctx.neighbours = self.neighbours
+        return self.neighbours
+
+    # ------------------------------------------------------------------ time step
+    def time_step(self):
+        s = self.scene
+        if s.dt is not None:
+            dt = float(s.dt)
+        else:
+            lim = min([t.dt_limit(self.particles) for t in self.terms] + [np.inf])
+            dt = s.cfl * self.reducer.min(lim)
+        if not np.isfinite(dt) or dt <= 0:
+            raise SimulationError(f"time step is {dt} at step {self.step} (t = {self.t:g})")
+        remaining = s.end_time - self.t
+        if dt >= remaining * (1 - 1e-12):
+            dt = remaining
+        return dt
+
+    def advance(self, dt):
+        p = self.particles
+        if self.moves:
+            self.decomp.update(p)
+        self._neighbours()
+        self.ctx.time = self.t
+        for term in self.terms:
+            self.decomp.require(p, term.reads)
+            with self.timers(term.name):
+                term.step(self.ctx, dt)
+            self.decomp.invalidate(term.writes)
+        self.t += dt
+        self.step += 1
+
+    def _nonfinite(self):
+        p = self.particles
+        for term in self.terms:
+            for f in term.writes:
+                if not np.all(np.isfinite(p.owned(f))):
+                    return f
+        return None
+
+    # ------------------------------------------------------------------ I/O
+    def write_output(self):
+        with self.timers("output"):
+            self.series.write(self.particles, self.t, self.step, self.output_index)
+        self.output_index += 1
+        if self.scene.output_every:
+            while self.next_output <= self.t * (1 + 1e-12) + 1e-300:
+                self.next_output += self.scene.output_every
+        else:
+            self.next_output = np.inf
+
+    def write_checkpoint(self, reason):
+        with self.timers("checkpoint"):
+            p = self.particles
+            path = os.path.join(self.ckpt_dir, f"step_{self.step:08d}.h5")
+            attrs = dict(kind="checkpoint", case=self.scene.name, step=self.step, t=self.t,
+                         dt=self.dt if np.isfinite(self.dt) else None, ranks=self.size,
+                         cuts=np.asarray(self.decomp.cuts).tolist(), params=_jsonable(self.params),
+                         physics=self.scene.physics, output_index=self.output_index,
+                         next_output=self.next_output if np.isfinite(self.next_output) else 1e300,
+                         reason=reason, version=__version__)
+            write_snapshot(self.comm, path, p.owned_data(), attrs, atomic=True)
+            if self.rank == 0:
+                latest = os.path.join(self.ckpt_dir, "latest.h5")
+                tmp = latest + ".tmp"
+                if os.path.lexists(tmp):
+                    os.remove(tmp)
+                os.symlink(os.path.basename(path), tmp)
+                os.replace(tmp, latest)
+                old = sorted(glob.glob(os.path.join(self.ckpt_dir, "step_*.h5")))
+                for f in old[:-max(1, int(self.scene.checkpoint_keep))]:
+                    os.remove(f)
+            self.comm.Barrier()
+        self.log.info(f"checkpoint ({reason}): {path}")
+        return path
+
+    # ------------------------------------------------------------------ loop
+    def _on_sigterm(self, signum, frame):
+        self.sigterm = True
+
+    def run(self, end_time=None, max_steps=None):
+        s = self.scene
+        end_time = s.end_time if end_time is None else end_time
+        s.end_time = end_time
+        max_steps = s.max_steps if max_steps is None else max_steps
+        log = self.log
+        t_wall0 = time.perf_counter()
+        steal0 = read_steal()
+        old_handler = signal.signal(signal.SIGTERM, self._on_sigterm)
+        status = "completed"
+        log.info(f"parsph {__version__}: case {s.name} on {self.size} rank(s), "
+                 f"{self.n_global} particles")
+        log.info(f"physics: {', '.join(s.physics) or '(none)'}")
+        if self.restarted_from:
+            log.info(f"restart from {self.restarted_from} at step {self.step}, t = {self.t:.6g}")
+        if self.restarted_from is None:
+            self.write_output()
+        last_progress = time.perf_counter()
+        last_ckpt_wall = time.perf_counter()
+        steps_this_run = 0
+        t_start = self.t
+        try:
+            while True:
+                done_time = self.t >= end_time * (1 - 1e-12)
+                done_steps = max_steps is not None and self.step >= max_steps
+                wall_due = bool(s.checkpoint_wall) and self.rank == 0 and \
+                    time.perf_counter() - last_ckpt_wall >= s.checkpoint_wall
+                bad = self._nonfinite() if steps_this_run else None
+                flags = self.reducer.max(np.array([self.sigterm, wall_due, bad is not None], float))
+                if flags[2]:
+                    raise SimulationError(f"field '{bad or '?'}' is not finite after step {self.step} "
+                                          f"(t = {self.t:.6g}); the last checkpoint holds the last good state")
+                if flags[0]:
+                    status = "interrupted"
+                    log.warning(f"SIGTERM received: writing a checkpoint at step {self.step} and stopping")
+                    break
+                if done_time or done_steps:
+                    break
+                if flags[1]:
+                    self.write_checkpoint("wall time")
+                    last_ckpt_wall = time.perf_counter()
+                self.dt = self.time_step()
+                self.advance(self.dt)
+                steps_this_run += 1
+                if self.t >= self.next_output * (1 - 1e-12):
+                    self.write_output()
+                if s.checkpoint_every and self.step % s.checkpoint_every == 0:
+                    self.write_checkpoint("cadence")
+                now = time.perf_counter()
+                if self.rank == 0 and now - last_progress >= s.progress_every:
+                    last_progress = now
+                    log.info(self._progress(now - t_wall0, steps_this_run, t_start, end_time))
+        finally:
+            signal.signal(signal.SIGTERM, old_handler)
+        if self.output_index == 0 or self.series.entries[-1][0] < self.t:
+            self.write_output()
+        self.write_checkpoint("end" if status == "completed" else "SIGTERM")
+        wall = time.perf_counter() - t_wall0
+        steal = steal_percent(steal0, read_steal())
+        if self.rank == 0:
+            log.info(self._progress(wall, steps_this_run, t_start, end_time))
+        summary = self.summary(wall, steps_this_run, status, steal)
+        return summary
+
+    def _progress(self, wall, steps, t_start, end_time):
+        rate = steps / wall if wall > 0 else 0.0
+        frac = self.t / end_time if end_time > 0 else 1.0
+        sim_rate = (self.t - t_start) / wall if wall > 0 else 0.0
+        eta = (end_time - self.t) / sim_rate if sim_rate > 0 else float("inf")
+        eta_s = _hms(eta) if np.isfinite(eta) else "?"
+        return (f"step {self.step:7d}  t = {self.t:.4e} / {end_time:.4e} s ({100 * frac:5.1f} %)  "
+                f"dt = {self.dt:.3e} s  {rate:7.2f} steps/s  ETA {eta_s}")
+
+    # ------------------------------------------------------------------ summary
+    def summary(self, wall, steps_this_run, status, steal):
+        s = self.scene
+        report = {}
+        if s.report is not None:
+            report = s.report(RunView(self)) or {}
+        timers = self.comm.gather(self.timers.as_dict(), root=0)
+        counts = self.comm.gather(int(self.particles.n_own), root=0)
+        ghosts = self.comm.gather(int(self.particles.n_ghost), root=0)
+        species = {}
+        for sid, name in SPECIES_NAMES.items():
+            c = self.reducer.isum(int(np.sum(self.particles.owned("species") == sid)))
+            if c:
+                species[name] = c
+        if self.rank != 0:
+            return None
+        comm_keys = ("halo", "migrate", "ghost_plan")
+        step_keys = comm_keys + ("neighbours",) + tuple(t.name for t in self.terms)
+        per_rank = []
+        for tm in timers:
+            comm_s = sum(tm.get(k, {}).get("seconds", 0.0) for k in comm_keys)
+            step_s = sum(tm.get(k, {}).get("seconds", 0.0) for k in step_keys)
+            per_rank.append({"comm_s": comm_s, "step_s": step_s})
+        comm_share = max(r["comm_s"] for r in per_rank) / max(max(r["step_s"] for r in per_rank), 1e-300)
+        out = {
+            "case": s.name,
+            "ranks": self.size,
+            "particles": self.n_global,
+            "particles_by_species": species,
+            "steps": self.step,
+            "steps_this_run": steps_this_run,
+            "sim_time": self.t,
+            "wall_time_s": wall,
+            "physics": list(s.physics),
+            "metrics": report.get("metrics", {}),
+            "status": status,
+            "dt_last": self.dt if np.isfinite(self.dt) else None,
+            "parameters": _jsonable(self.params),
+            "dx": float(s.dx), "h": float(s.h),
+            "decomposition": {"axis": self.decomp.axis, "cuts": np.asarray(self.decomp.cuts).tolist(),
+                              "owned": counts, "ghosts": ghosts,
+                              "migrated": self.decomp.stats["migrated"],
+                              "rebalances": self.decomp.stats["rebalances"],
+                              "halo_refreshes": self.decomp.stats["refreshed_fields"]},
+            "timers": timers,
+            "comm_share": comm_share,
+            "steal_percent": steal,
+            "restarted_from": self.restarted_from,
+            "numba_jit": os.environ.get("NUMBA_DISABLE_JIT", "0") in ("", "0"),
+            "command": self.argv,
+        }
+        for k in ("reference", "errors"):
+            if k in report:
+                out[k] = report[k]
+        path = os.path.join(self.out_dir, "summary.json")
+        with open(path + ".tmp", "w") as f:
+            json.dump(_jsonable(out), f, indent=2)
+        os.replace(path + ".tmp", path)
+        self.log.info(f"summary: {path}")
+        for k, v in out["metrics"].items():
+            self.log.info(f"  metric {k} = {v:.6g}" if isinstance(v, float) else f"  metric {k} = {v}")
+        for k, v in out.get("errors", {}).items():
+            self.log.info(f"  error  {k} = {v:.4g}")
+        return out
+
+
+def _hms(sec):
+    sec = int(round(sec))
+    return f"{sec // 3600}:{sec % 3600 // 60:02d}:{sec % 60:02d}"
+
+
+def _jsonable(v):
+    if isinstance(v, dict):
+        return {str(k): _jsonable(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_jsonable(x) for x in v]
+    if isinstance(v, (np.floating, float)):
+        return float(v) if np.isfinite(v) else None
+    if isinstance(v, (np.integer,)):
+        return int(v)
+    if isinstance(v, np.ndarray):
+        return _jsonable(v.tolist())
+    if isinstance(v, (str, int, bool)) or v is None:
+        return v
+    return repr(v)
