@@ -26,8 +26,11 @@ Exit status: 0 done, 1 failure during the run, 2 bad input (nothing written),
 
 
 def _parser():
-    p = argparse.ArgumentParser(prog="python -m parsph", description=HELP,
+    # add_help=False: a registered -h would swallow PETSc options such as -heat_ksp_type
+    p = argparse.ArgumentParser(prog="python -m parsph", description=HELP, add_help=False,
+                                allow_abbrev=False,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--help", action="help", help="show this help and exit (also: -h alone)")
     p.add_argument("case", metavar="CASE.py", help="the case file (a scene declaration)")
     p.add_argument("--out", metavar="DIR", help="results folder (default results/<case>)")
     p.add_argument("--set", metavar="NAME=VALUE", action="append", default=[],
@@ -87,13 +90,16 @@ def _prepare(args, comm):
 
 def main(argv=None):
     argv = list(sys.argv[1:] if argv is None else argv)
-    if not argv or argv[0] in ("-h", "--help"):
+    if not argv or argv[0] in ("-h", "--help") or "--help" in argv or argv[-1] == "-h":
         _parser().print_help()
         return 0
     command = "run"
     if argv[0] in ("info", "study", "run"):
         command, argv = argv[0], argv[1:]
-    args, unknown = _parser().parse_known_args(argv)
+    try:
+        args, unknown = _parser().parse_known_args(argv)
+    except SystemExit as exc:  # argparse's own usage errors: exit status 2, returned
+        return int(exc.code or 0)
 
     from mpi4py import MPI
 

@@ -54,6 +54,18 @@ def _convert(name, text, default):
     raise InputError(f"--set {name}", f"a value of type {type(default).__name__}", repr(text))
 
 
+# scene settings that may be None: the type a ``--set`` value must have while they are None
+_SETTING_TYPES = {"max_steps": int, "slab_axis": int, "output_every": float, "dt": float}
+
+
+def _convert_setting(name, text, current):
+    if current is None and name in _SETTING_TYPES:
+        if str(text).strip() == "None":
+            return None
+        return _convert(name, text, _SETTING_TYPES[name]())
+    return _convert(name, text, current)
+
+
 def parse_sets(items):
     out = {}
     for item in items or ():
@@ -77,6 +89,8 @@ def build_scene(mod, sets=None, path="case"):
         else:
             raise InputError(f"--set {k}", f"a parameter of this case ({', '.join(sorted(params))}) "
                              f"or a scene setting ({', '.join(Scene.RUN_CONTROL)})", "an unknown name")
+    if "dx" in params and not (isinstance(params["dx"], (int, float)) and params["dx"] > 0):
+        raise InputError("dx", "a particle spacing > 0", params["dx"])
     try:
         scene = mod.build(SimpleNamespace(**params))
     except InputError:
@@ -87,7 +101,7 @@ def build_scene(mod, sets=None, path="case"):
     if not isinstance(scene, Scene):
         raise InputError(f"case {path}: build(p)", "a parsph.Scene", type(scene).__name__)
     for k, text in post.items():
-        setattr(scene, k, _convert(k, text, getattr(scene, k)))
+        setattr(scene, k, _convert_setting(k, text, getattr(scene, k)))
     return scene, params
 
 

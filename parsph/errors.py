@@ -18,6 +18,14 @@ class InputError(Exception):
             msg += f", got {got}"
         super().__init__(msg)
 
+    @classmethod
+    def from_message(cls, message):
+        """An InputError carrying a message already formatted (e.g. agreed across ranks)."""
+        err = cls.__new__(cls)
+        err.field, err.expected, err.got = None, None, None
+        Exception.__init__(err, message)
+        return err
+
 
 class SimulationError(Exception):
     """A failure during the run (non-finite field, solver divergence, ...)."""

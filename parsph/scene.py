@@ -244,12 +244,39 @@ class Scene:
                 raise InputError("periodic", "axes among 0, 1, 2", self.periodic)
         if self.periodic and self.domain is None:
             raise InputError("domain", "an explicit domain (lo, hi) when an axis is periodic", None)
+        if self.periodic:
+            lo, hi = (np.asarray(v, float) for v in self.domain)
+            for ax in self.periodic:
+                length = hi[ax] - lo[ax]
+                cells = length / float(self.dx)
+                if length < 2 * self.r_max:
+                    raise InputError(f"domain (periodic axis {ax})",
+                                     f"a period of at least 2 r_max = {2 * self.r_max:g}", length)
+                if abs(cells - round(cells)) > 1e-6:
+                    raise InputError(f"domain (periodic axis {ax})",
+                                     f"a period that is a multiple of dx = {self.dx:g} (so the "
+                                     "lattice closes on itself)", length)
         if self.slab_axis not in (None, 0, 1, 2):
             raise InputError("slab_axis", "None or one of 0, 1, 2", self.slab_axis)
         if not self.blocks:
             raise InputError("blocks", "at least one particle block (scene.add)", "none")
         if self.dt is not None and not (self.dt > 0):
             raise InputError("dt", "None or a fixed time step > 0", self.dt)
+        if self.max_steps is not None and (isinstance(self.max_steps, bool) or
+                                           not isinstance(self.max_steps, (int, np.integer)) or
+                                           self.max_steps < 0):
+            raise InputError("max_steps", "None or a step count >= 0", self.max_steps)
+        for name in ("checkpoint_every", "checkpoint_wall", "progress_every", "rebalance_threshold"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, (int, float, np.integer)) or not v >= 0:
+                raise InputError(name, "a number >= 0", v)
+        if isinstance(self.checkpoint_keep, bool) or not isinstance(self.checkpoint_keep, (int, np.integer)) \
+                or self.checkpoint_keep < 1:
+            raise InputError("checkpoint_keep", "a whole number >= 1", self.checkpoint_keep)
+        if self.output_every is not None and (not isinstance(self.output_every, (int, float)) or
+                                              not self.output_every >= 0):
+            raise InputError("output_every", "None or a simulated time >= 0 between outputs",
+                             self.output_every)
 
     # ---- particle generation (every rank generates the same lattice)
     def lattice_origin(self):

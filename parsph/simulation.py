@@ -37,10 +37,15 @@ class Prepared:
         self.case_path = case_path
         self.terms = build_terms(scene)
         self.generated = scene.generate()
+        self.domain = scene.domain_bounds(self.generated["x"])
         self.fields = {}
         for term in self.terms:
             self.fields.update(term.fields)
         self._check_initial()
+        known = set(self.fields) | {"x", "gid", "species", "block", "vol"}
+        for f in scene.output_fields or ():
+            if f not in known:
+                raise InputError("output_fields", f"fields among {sorted(known)}", repr(f))
         if scene.dt is None and not self.terms:
             raise InputError("dt", "a fixed time step (scene dt) when no declared physics limits it",
                              None)
@@ -75,12 +80,17 @@ class Prepared:
         if attrs.get("case") != self.scene.name:
             raise InputError("--restart", f"a checkpoint of case '{self.scene.name}'",
                              f"one of case '{attrs.get('case')}'")
+        for key, now in (("dx", float(self.scene.dx)), ("h", float(self.scene.h))):
+            then = attrs.get(key)
+            if then is None or abs(then - now) > 1e-12 * abs(now):
+                raise InputError("--restart", f"a checkpoint made with {key} = {now:g} (this scene's)",
+                                 f"one made with {key} = {then}")
         need = set(self.fields) | {"x", "gid", "species", "block", "vol"}
         missing = need - set(attrs["fields"])
         if missing:
             raise InputError("--restart", f"a checkpoint holding the fields {sorted(need)}",
                              f"one without {sorted(missing)}")
-        self.restart = path
+        self.restart = os.path.realpath(path)
         self.restart_attrs = attrs
 
     # ---- what `info` prints
@@ -234,7 +244,7 @@ class Simulation:
     # ------------------------------------------------------------------ set-up
     def _setup(self):
         s = self.scene
-        lo, hi = s.domain_bounds(self.prep.generated["x"])
+        lo, hi = self.prep.domain
         self.decomp = SlabDecomposition(self.comm, lo, hi, s.periodic, s.slab_axis, s.r_max,
                                         s.rebalance_threshold, self.timers)
         prep = self.prep
@@ -255,6 +265,7 @@ class Simulation:
             self.output_index = int(a["output_index"])
             self.next_output = float(a["next_output"])
             self.restarted_from = prep.restart
+        self.prep.generated = None  # the replicated lattice is not needed once distributed
         self.neighbours = None
         self._nbr_version = -1
         self.ctx = Context(self.particles, None, s, self.timers)
@@ -340,12 +351,14 @@ class Simulation:
             self.next_output = np.inf
 
     def write_checkpoint(self, reason):
+        s = self.scene
         with self.timers("checkpoint"):
             p = self.particles
             path = os.path.join(self.ckpt_dir, f"step_{self.step:08d}.h5")
             attrs = dict(kind="checkpoint", case=self.scene.name, step=self.step, t=self.t,
                          dt=self.dt if np.isfinite(self.dt) else None, ranks=self.size,
                          cuts=np.asarray(self.decomp.cuts).tolist(), params=_jsonable(self.params),
+                         dx=float(s.dx), h=float(s.h),
                          physics=self.scene.physics, output_index=self.output_index,
                          next_output=self.next_output if np.isfinite(self.next_output) else 1e300,
                          reason=reason, version=__version__)
@@ -376,6 +389,8 @@ class Simulation:
         log = self.log
         t_wall0 = time.perf_counter()
         steal0 = read_steal()
+        if self.rank == 0 and os.path.exists(os.path.join(self.out_dir, "summary.json")):
+            os.remove(os.path.join(self.out_dir, "summary.json"))  # never leave a stale one
         old_handler = signal.signal(signal.SIGTERM, self._on_sigterm)
         status = "completed"
         log.info(f"parsph {__version__}: case {s.name} on {self.size} rank(s), "
@@ -500,10 +515,10 @@ class Simulation:
             json.dump(_jsonable(out), f, indent=2)
         os.replace(path + ".tmp", path)
         self.log.info(f"summary: {path}")
-        for k, v in out["metrics"].items():
-            self.log.info(f"  metric {k} = {v:.6g}" if isinstance(v, float) else f"  metric {k} = {v}")
-        for k, v in out.get("errors", {}).items():
-            self.log.info(f"  error  {k} = {v:.4g}")
+        for label, group in (("metric", out["metrics"]), ("error ", out.get("errors", {}))):
+            for k, v in group.items():
+                self.log.info(f"  {label} {k} = {v:.6g}" if isinstance(v, (float, int)) else
+                              f"  {label} {k} = {v}")
         return out
 
 

@@ -29,7 +29,8 @@ PARAMETERS = dict(
     bc_offset=0.5,      # where T = 0 holds, in dx outside the cube face: the first wall layer
 )
 
-STUDY = {"dx": [1.0 / 16, 1.0 / 24, 1.0 / 32]}
+# resolution at fixed h/dx, then the smoothing length at fixed dx (the operator bias falls with h/dx)
+STUDY = {"dx": [1.0 / 16, 1.0 / 24, 1.0 / 32], "h_over_dx": [1.2, 1.5, 2.0]}
 
 
 def build(p):

@@ -16,7 +16,7 @@ from .snapshot import write_snapshot
 def _attr_xml(name, fname, n, dtype, comps):
     kind = "Float" if dtype.kind == "f" else "Int"
     prec = dtype.itemsize
-    atype = "Vector" if comps == 3 else "Scalar"
+    atype = {1: "Scalar", 3: "Vector", 9: "Tensor"}.get(comps, "Matrix")
     dims = f"{n} {comps}" if comps > 1 else f"{n}"
     return (f'        <Attribute Name="{escape(name)}" AttributeType="{atype}" Center="Node">\n'
             f'          <DataItem Dimensions="{dims}" NumberType="{kind}" Precision="{prec}" '

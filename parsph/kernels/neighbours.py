@@ -8,11 +8,12 @@ prebuilt CSR list runs several times faster than one that searches cells on the 
 Rows exist only for owned particles (``0 <= a < n_rows``); columns index any local particle,
 owned or ghost.  A particle is not its own neighbour: kernels that need the self term
 (the Shepard sum, Eq. 4.23) add it explicitly.  The order of a row is deterministic (cell
-order, then local order) so that a run repeats bit for bit.
+order, then local order) so that a run repeats bit for bit.  The search is one serial pass
+(one thread per MPI rank is how parsph runs) into a buffer that grows by doubling.
 """
 import numpy as np
 
-from ..jit import njit, prange
+from ..jit import njit
 
 
 @njit
@@ -47,82 +48,101 @@ def _bin(cell, ncells):
     return start, order
 
 
-@njit(parallel=True)
-def _count(x, n_rows, cell, start, order, nc0, nc1, nc2, r2):
+@njit
+def _search(x, n_rows, cell, start, order, nc0, nc1, nc2, reach, r2, capacity):
+    """One pass over the particles in cell order, appending the neighbours of every row.
+
+    Positions are first copied in cell order so that the candidates of a cell run are read
+    contiguously; cells have the edge r_max / ``reach``, so the stencil spans ``2 reach + 1``
+    cells per axis and few candidates fail the distance test.  Before each row the buffer grows
+    (doubling) unless it has room for the largest candidate count of any stencil; rows are then put back in local order."""
+    n = x.shape[0]
+    xs = np.empty((n, 3))
+    for q in range(n):
+        j = order[q]
+        xs[q, 0] = x[j, 0]
+        xs[q, 1] = x[j, 1]
+        xs[q, 2] = x[j, 2]
     counts = np.zeros(n_rows, np.int64)
-    for i in prange(n_rows):
+    first = np.zeros(n_rows, np.int64)
+    # the most candidates a row can have bounds what it can add: the largest stencil run
+    margin = 0
+    for c0 in range(nc0):
+        for c1 in range(nc1):
+            for c2 in range(nc2):
+                m = 0
+                for d0 in range(max(c0 - reach, 0), min(c0 + reach + 1, nc0)):
+                    for d1 in range(max(c1 - reach, 0), min(c1 + reach + 1, nc1)):
+                        base = (d0 * nc1 + d1) * nc2
+                        m += start[base + min(c2 + reach + 1, nc2)] - start[base + max(c2 - reach, 0)]
+                margin = max(margin, m)
+    buf = np.empty(max(capacity, margin), np.int32)
+    k = 0
+    for q in range(n):
+        i = order[q]
+        if i >= n_rows:       # a ghost: a column only
+            continue
+        if k + margin > buf.shape[0]:
+            grown = np.empty(2 * buf.shape[0] + margin, np.int32)
+            grown[:k] = buf[:k]
+            buf = grown
         c = cell[i]
         c2_ = c % nc2
         c1_ = (c // nc2) % nc1
         c0_ = c // (nc1 * nc2)
-        k = 0
-        for d0 in range(max(c0_ - 1, 0), min(c0_ + 2, nc0)):
-            for d1 in range(max(c1_ - 1, 0), min(c1_ + 2, nc1)):
-                for d2 in range(max(c2_ - 1, 0), min(c2_ + 2, nc2)):
-                    cc = (d0 * nc1 + d1) * nc2 + d2
-                    for p in range(start[cc], start[cc + 1]):
-                        j = order[p]
-                        if j == i:
-                            continue
-                        dx = x[i, 0] - x[j, 0]
-                        dy = x[i, 1] - x[j, 1]
-                        dz = x[i, 2] - x[j, 2]
-                        if dx * dx + dy * dy + dz * dz < r2:
-                            k += 1
-        counts[i] = k
-    return counts
-
-
-@njit(parallel=True)
-def _fill(x, n_rows, cell, start, order, nc0, nc1, nc2, r2, indptr, indices):
-    for i in prange(n_rows):
-        c = cell[i]
-        c2_ = c % nc2
-        c1_ = (c // nc2) % nc1
-        c0_ = c // (nc1 * nc2)
-        k = indptr[i]
-        for d0 in range(max(c0_ - 1, 0), min(c0_ + 2, nc0)):
-            for d1 in range(max(c1_ - 1, 0), min(c1_ + 2, nc1)):
-                for d2 in range(max(c2_ - 1, 0), min(c2_ + 2, nc2)):
-                    cc = (d0 * nc1 + d1) * nc2 + d2
-                    for p in range(start[cc], start[cc + 1]):
-                        j = order[p]
-                        if j == i:
-                            continue
-                        dx = x[i, 0] - x[j, 0]
-                        dy = x[i, 1] - x[j, 1]
-                        dz = x[i, 2] - x[j, 2]
-                        if dx * dx + dy * dy + dz * dz < r2:
-                            indices[k] = j
-                            k += 1
+        xi0 = xs[q, 0]
+        xi1 = xs[q, 1]
+        xi2 = xs[q, 2]
+        k0 = k
+        for d0 in range(max(c0_ - reach, 0), min(c0_ + reach + 1, nc0)):
+            for d1 in range(max(c1_ - reach, 0), min(c1_ + reach + 1, nc1)):
+                base = (d0 * nc1 + d1) * nc2
+                lo = start[base + max(c2_ - reach, 0)]
+                hi = start[base + min(c2_ + reach + 1, nc2)]
+                for t in range(lo, hi):  # a run of cells along axis 2 is contiguous
+                    dx = xi0 - xs[t, 0]
+                    dy = xi1 - xs[t, 1]
+                    dz = xi2 - xs[t, 2]
+                    if dx * dx + dy * dy + dz * dz < r2 and t != q:
+                        buf[k] = order[t]
+                        k += 1
+        counts[i] = k - k0
+        first[i] = k0
+    indptr = np.zeros(n_rows + 1, np.int64)
+    for i in range(n_rows):
+        indptr[i + 1] = indptr[i] + counts[i]
+    indices = np.empty(indptr[n_rows], np.int32)
+    for i in range(n_rows):
+        indices[indptr[i]:indptr[i + 1]] = buf[first[i]:first[i] + counts[i]]
+    return indptr, indices
 
 
 def build_neighbours(x, n_rows, r_max):
     """CSR neighbour list ``(indptr, indices)`` of the first ``n_rows`` particles of ``x``.
 
     ``x`` is the (n, 3) array of owned followed by ghost positions; a pair (a, b) is listed
-    when ``|x_a - x_b| < r_max``.  Cells have the edge ``r_max`` unless that would make more
-    than eight cells per particle (a sparse scene in a large box), in which case they grow.
+    when ``|x_a - x_b| < r_max``.  Cells have the edge ``r_max / 2`` (a 5^3 stencil, which
+    tests fewer far candidates than 3^3 cells of edge r_max) unless that would make more than
+    eight cells per particle (a sparse scene in a large box), in which case they grow and the
+    stencil shrinks accordingly.
     """
     x = np.ascontiguousarray(x, dtype=np.float64)
     n = x.shape[0]
     if n == 0 or n_rows == 0:
         return np.zeros(n_rows + 1, np.int64), np.zeros(0, np.int32)
     lo = x.min(axis=0)
+    reach = 2
     ext = np.maximum(x.max(axis=0) - lo, r_max)
-    cs = float(r_max)
+    cs = float(r_max) / reach
     while np.prod(np.floor(ext / cs) + 1) > 8 * n + 64:
         cs *= 1.5
+    reach = int(np.ceil(r_max / cs - 1e-12))
     nc = (np.floor(ext / cs) + 1).astype(np.int64)
     cell = _cells(x, lo, 1.0 / cs, nc[0], nc[1], nc[2])
     start, order = _bin(cell, int(np.prod(nc)))
-    r2 = float(r_max) ** 2
-    counts = _count(x, n_rows, cell, start, order, nc[0], nc[1], nc[2], r2)
-    indptr = np.zeros(n_rows + 1, np.int64)
-    np.cumsum(counts, out=indptr[1:])
-    indices = np.empty(indptr[-1], np.int32)
-    _fill(x, n_rows, cell, start, order, nc[0], nc[1], nc[2], r2, indptr, indices)
-    return indptr, indices
+    capacity = int(n_rows * 64)
+    return _search(x, n_rows, cell, start, order, nc[0], nc[1], nc[2], reach,
+                   float(r_max) ** 2, capacity)
 
 
 class NeighbourList:

@@ -8,10 +8,13 @@ they return values for the owned particles only.  ``h`` is the smoothing length 
 * :func:`shepard`             S_a = sum_b V_b W_ab, self term included           (Eq. 4.23)
 * :func:`shepard_interpolate` Phi_a = (1/S_a) sum_b V_b Phi_b W_ab                 (Eq. 4.24)
 * :func:`correction_matrix`   L_a of Eqs. 4.25-4.27
-* :func:`gradient`            grad Phi_a = sum_b V_b (Phi_b - Phi_a) L_a grad W_ab (Eqs. 4.13, 4.26)
+* :func:`gradient`            grad Phi_a = sum_b V_b (Phi_b - Phi_a) L_a grad W_ab (Eqs. 4.13, 4.26;
+                              the difference form with V_b = m_b/rho_b, which equals Eq. 4.13's
+                              m_b/rho_a at uniform density and is what makes L exact)
 * :func:`laplacian_arith`     div(kappa/rho grad Phi), arithmetic mean of kappa    (Eq. 4.16)
 * :func:`laplacian_harm`      the same with the harmonic mean 4 ka kb/(ka+kb)      (Eq. 4.17)
 * :func:`laplacian_rho`       div(1/rho grad Phi)                                   (Eq. 4.18)
+* :func:`diffusion`           the kernel behind the three, with a row mask and an output array
 * :func:`f_ab`                F_ab = r_ab . grad W_ab / (r_ab^2 + 0.01 h^2)        (Eq. 4.19)
 
 Because ``dW/dr <= 0``, F_ab <= 0, and the sums of Eqs. 4.16-4.18 written with
@@ -176,41 +179,59 @@ def gradient(x, vol, phi, indptr, indices, h, dim, L):
 
 
 @njit(parallel=True)
-def _laplacian(x, vol, rho, kappa, phi, indptr, indices, h, dim, mode):
+def diffusion(x, vol, rho, kappa, phi, indptr, indices, h, dim, mode, active, out):
+    """The sums of Eqs. 4.16 (``mode`` 0), 4.17 (1) and 4.18 (2) into ``out``.
+
+    Rows with ``active[a] == 0`` are skipped (their ``out`` is set to zero): a term that holds
+    some particles fixed (Dirichlet walls) does not pay for them.
+    """
     n = indptr.shape[0] - 1
     a = alpha(h, dim)
-    out = np.zeros(n)
     for i in prange(n):
+        if active[i] == 0:
+            out[i] = 0.0
+            continue
+        xi0 = x[i, 0]
+        xi1 = x[i, 1]
+        xi2 = x[i, 2]
+        ki = kappa[i]
+        pi = phi[i]
         acc = 0.0
         for p in range(indptr[i], indptr[i + 1]):
             j = indices[p]
-            d0 = x[i, 0] - x[j, 0]
-            d1 = x[i, 1] - x[j, 1]
-            d2 = x[i, 2] - x[j, 2]
+            d0 = xi0 - x[j, 0]
+            d1 = xi1 - x[j, 1]
+            d2 = xi2 - x[j, 2]
             r = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
-            fab = f_ab(r, dw(r, h, a), h)
+            kj = kappa[j]
             if mode == 0:    # Eq. 4.16
-                coef = (kappa[i] + kappa[j]) / rho[i]
+                coef = ki + kj
             elif mode == 1:  # Eq. 4.17
-                s = kappa[i] + kappa[j]
-                coef = 4.0 * kappa[i] * kappa[j] / s / rho[i] if s != 0.0 else 0.0
-            else:            # Eq. 4.18
-                coef = 4.0 / (rho[i] + rho[j])
-            acc += vol[j] * coef * (phi[i] - phi[j]) * fab
-        out[i] = acc
+                s = ki + kj
+                coef = 4.0 * ki * kj / s if s != 0.0 else 0.0
+            else:            # Eq. 4.18 (kappa is rho here)
+                coef = 4.0 * rho[i] / (ki + kj)
+            acc += vol[j] * coef * (pi - phi[j]) * f_ab(r, dw(r, h, a), h)
+        out[i] = acc / rho[i]
     return out
+
+
+def _run(x, vol, rho, kappa, phi, indptr, indices, h, dim, mode):
+    n = indptr.shape[0] - 1
+    return diffusion(x, vol, rho, kappa, phi, indptr, indices, h, dim, mode,
+                     np.ones(n, np.uint8), np.empty(n))
 
 
 def laplacian_arith(x, vol, rho, kappa, phi, indptr, indices, h, dim=3):
     """div(kappa/rho grad Phi) with the arithmetic mean of kappa (Eq. 4.16)."""
-    return _laplacian(x, vol, rho, kappa, phi, indptr, indices, h, dim, 0)
+    return _run(x, vol, rho, kappa, phi, indptr, indices, h, dim, 0)
 
 
 def laplacian_harm(x, vol, rho, kappa, phi, indptr, indices, h, dim=3):
     """div(kappa/rho grad Phi) with the harmonic mean 4 ka kb/(ka + kb) (Eq. 4.17)."""
-    return _laplacian(x, vol, rho, kappa, phi, indptr, indices, h, dim, 1)
+    return _run(x, vol, rho, kappa, phi, indptr, indices, h, dim, 1)
 
 
 def laplacian_rho(x, vol, rho, phi, indptr, indices, h, dim=3):
     """div(1/rho grad Phi) (Eq. 4.18)."""
-    return _laplacian(x, vol, rho, rho, phi, indptr, indices, h, dim, 2)
+    return _run(x, vol, rho, rho, phi, indptr, indices, h, dim, 2)

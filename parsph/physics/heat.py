@@ -15,41 +15,21 @@ Material properties are constant here; the effective heat capacity with latent h
 thermal issue and attach at :meth:`HeatConduction.heat_capacity` and
 :meth:`HeatConduction.rate`.
 """
-import math
-
 import numpy as np
 
-from ..jit import njit, prange
-from ..kernels.operators import f_ab
-from ..kernels.wendland import alpha, dw
+from ..kernels.operators import diffusion
 from ..scene import SPECIES
 from .base import Term
 
 
-@njit(parallel=True)
-def heat_rate(x, vol, T, k, rho, cp, fixed, indptr, indices, h, dim, out):
-    """dT/dt of Eq. 4.50 for the owned particles (zero where ``fixed``)."""
-    n = indptr.shape[0] - 1
-    a = alpha(h, dim)
-    for i in prange(n):
-        if fixed[i]:
-            out[i] = 0.0
-            continue
-        xi0 = x[i, 0]
-        xi1 = x[i, 1]
-        xi2 = x[i, 2]
-        ki = k[i]
-        ti = T[i]
-        acc = 0.0
-        for p in range(indptr[i], indptr[i + 1]):
-            j = indices[p]
-            d0 = xi0 - x[j, 0]
-            d1 = xi1 - x[j, 1]
-            d2 = xi2 - x[j, 2]
-            r = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
-            kj = k[j]
-            acc += vol[j] * (4.0 * ki * kj / (ki + kj)) * (ti - T[j]) * f_ab(r, dw(r, h, a), h)
-        out[i] = acc / (rho[i] * cp[i])
+def heat_rate(x, vol, T, k, rho, cp, active, indptr, indices, h, dim, out):
+    """dT/dt of Eq. 4.50 for the owned particles (zero where ``active`` is 0).
+
+    The sum of Eq. 4.50 is the harmonic-mean operator of Eq. 4.17 with kappa = k, divided by
+    rho_a (done by :func:`~parsph.kernels.operators.diffusion`) and by c_p,a."""
+    diffusion(x, vol, rho, k, T, indptr, indices, h, dim, 1, active, out)
+    out /= cp[:len(out)]
+    return out
 
 
 class HeatConduction(Term):
@@ -92,9 +72,9 @@ class HeatConduction(Term):
         nb = ctx.neighbours
         if self._rate is None or len(self._rate) != p.n_own:
             self._rate = np.empty(p.n_own)
-        fixed = (p.owned("species") == SPECIES["wall"]).view(np.uint8)
-        heat_rate(p["x"], p["vol"], p["T"], p["k"], p.owned("rho"), self.heat_capacity(p),
-                  fixed, nb.indptr, nb.indices, ctx.h, ctx.dim, self._rate)
+        active = (p.owned("species") != SPECIES["wall"]).view(np.uint8)
+        heat_rate(p["x"], p["vol"], p["T"], p["k"], p["rho"], self.heat_capacity(p),
+                  active, nb.indptr, nb.indices, ctx.h, ctx.dim, self._rate)
         return self._rate
 
     def step(self, ctx, dt):

@@ -1,0 +1,50 @@
+"""A scene names its physics; nothing else is computed or allocated.
+
+The same geometry runs once without physics and once with ``heat``.  Without it no temperature
+or material field exists, no heat kernel is called, only positions and volumes are exchanged
+as ghost values, and PETSc is never imported.  With it, the heat term's ghost refreshes are
+exactly the fields it declares it reads from neighbours (x, vol, T, k), not rho or c_p.
+"""
+import subprocess
+import sys
+
+from mpi4py import MPI
+
+from parsph.api import prepare_case, run_case
+from tests.helpers import HEAT_CUBE, ROOT
+
+GEOMETRY = ROOT / "tests" / "cases" / "geometry_only.py"
+
+
+def test_undeclared_heat_costs_nothing(tmp_path):
+    bare = run_case(GEOMETRY, MPI.COMM_SELF, out=str(tmp_path / "bare"))
+    heat = run_case(HEAT_CUBE, MPI.COMM_SELF, out=str(tmp_path / "heat"), sets={"dx": 1.0 / 16},
+                    max_steps=10)
+    assert bare["particles"] == heat["particles"]          # same geometry
+    assert bare["physics"] == [] and bare["steps"] == 10
+    t_bare = bare["timers"][0]
+    assert "heat" not in t_bare and "heat" in heat["timers"][0]
+    # only the geometric ghost fields travel without physics
+    assert set(bare["decomposition"]["halo_refreshes"]) == {"x", "vol"}
+    assert set(heat["decomposition"]["halo_refreshes"]) == {"x", "vol", "T", "k"}
+
+
+def test_fields_are_allocated_only_for_declared_physics():
+    bare = prepare_case(GEOMETRY, MPI.COMM_SELF).initial_particles(0, 1)
+    heat = prepare_case(HEAT_CUBE, MPI.COMM_SELF, sets={"dx": 1.0 / 16}).initial_particles(0, 1)
+    assert set(bare.fields) == {"x", "gid", "species", "block", "vol"}
+    assert {"T", "rho", "cp", "k"} <= set(heat.fields)
+    assert bare.n_own == heat.n_own
+    # four float64 fields per particle less
+    assert heat.bytes_per_particle() - bare.bytes_per_particle() == 4 * 8
+    assert bare.nbytes() < heat.nbytes()
+
+
+def test_scene_without_solver_never_imports_petsc(tmp_path):
+    code = ("import sys; from parsph.__main__ import main; "
+            f"rc = main([{str(GEOMETRY)!r}, '--out', {str(tmp_path / 'g')!r}, '--quiet']); "
+            "assert rc == 0; assert 'petsc4py.PETSc' not in sys.modules, 'PETSc was loaded'; "
+            "print('ok')")
+    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True,
+                         timeout=120)
+    assert out.returncode == 0 and "ok" in out.stdout, out.stderr
