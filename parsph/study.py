@@ -119,7 +119,8 @@ def write_study(root, series):
             ev = [r["errors"].get(e, np.nan) for r in rows]
             ax[0].loglog(walls, ev, "o-", label=f"{e}, {name} series")
             o = report[name]["orders"].get(e)
-            ax[k + 1].loglog(values, ev, "o-", label=e + (f" (order {o:.2f})" if o is not None else ""))
+            plot = ax[k + 1].loglog if name == "dx" else ax[k + 1].semilogy
+            plot(values, ev, "o-", label=e + (f" (order {o:.2f})" if o is not None else ""))
         ax[k + 1].set_xlabel(name)
         ax[k + 1].set_title(f"error against {name}")
     ax[0].set_xlabel("wall time [s]")

@@ -64,7 +64,8 @@ def build(p):
         return {
             "metrics": {"peak_T": peak, "peak_T_exact": peak_exact, "l2_error": l2,
                         "decay_exact": math.exp(-lam * run.t)},
-            "reference": "analytic decay T0 exp(-3 pi^2 alpha t / L^2) prod sin(pi x_i / L)",
+            "reference": "analytic decay T0 exp(-3 pi^2 alpha t / Le^2) prod sin(pi (x_i + s) / Le), "
+                         "Le = L + 2 s, s = bc_offset dx (Dirichlet on the first wall layer)",
             "errors": {"peak_T": abs(peak - peak_exact) / peak_exact, "l2": l2},
         }
 
