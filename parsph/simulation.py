@@ -289,7 +289,7 @@ class Simulation:
             if a.get("time", np.inf) <= self.t + 1e-15:
                 fields = a["fields"]
                 spec = {k: (np.dtype(dt), 1 if len(shape) == 1 else shape[1])
-                        for k, (dt, shape) in fields.items() if k != "x"}
+                        for k, (dt, shape) in fields.items() if k not in ("x", "topology")}
                 entries.append((a["time"], os.path.basename(path), fields["x"][1][0], spec))
         return entries
 
@@ -312,9 +312,11 @@ class Simulation:
             dt = s.cfl * self.reducer.min(lim)
         if not np.isfinite(dt) or dt <= 0:
             raise SimulationError(f"time step is {dt} at step {self.step} (t = {self.t:g})")
-        remaining = s.end_time - self.t
-        if dt >= remaining * (1 - 1e-12):
-            dt = remaining
+        # land exactly on the end time and on output times (transient comparisons need them)
+        for target in (s.end_time, self.next_output):
+            remaining = target - self.t
+            if 0 < remaining <= dt * (1 + 1e-12):
+                dt = remaining
         return dt
 
     def advance(self, dt):

@@ -34,7 +34,11 @@ class XdmfSeries:
 
     def write(self, particles, t, step, index):
         fname = f"{self.prefix}_{index:06d}.h5"
-        data = {"x": particles.owned("x")}
+        n_own = particles.n_own
+        offset = self.comm.exscan(n_own) or 0
+        # explicit poly-vertex connectivity: ParaView does without, meshio and VisIt need it
+        data = {"x": particles.owned("x"),
+                "topology": np.arange(offset, offset + n_own, dtype=np.int64)[:, None]}
         for f in self.fields:
             if f in particles.fields and f != "x":
                 data[f] = particles.owned(f)
@@ -42,7 +46,7 @@ class XdmfSeries:
                        {"time": float(t), "step": int(step)}, atomic=True)
         n = int(self.comm.allreduce(particles.n_own))
         spec = {k: (np.asarray(v).dtype, 1 if np.ndim(v) == 1 else np.shape(v)[1])
-                for k, v in data.items() if k != "x"}
+                for k, v in data.items() if k not in ("x", "topology")}
         self.entries = [e for e in self.entries if e[0] < t] + [(float(t), fname, n, spec)]
         if self.comm.Get_rank() == 0:
             self._write_xdmf()
@@ -54,7 +58,10 @@ class XdmfSeries:
             parts.append(f'      <Grid Name="step" GridType="Uniform">\n'
                          f'        <Time Value="{t:.17g}"/>\n'
                          f'        <Topology TopologyType="Polyvertex" NumberOfElements="{n}" '
-                         f'NodesPerElement="1"/>\n'
+                         f'NodesPerElement="1">\n'
+                         f'          <DataItem Dimensions="{n} 1" NumberType="Int" Precision="8" '
+                         f'Format="HDF">{escape(fname)}:/topology</DataItem>\n'
+                         f'        </Topology>\n'
                          f'        <Geometry GeometryType="XYZ">\n'
                          f'          <DataItem Dimensions="{n} 3" NumberType="Float" Precision="8" '
                          f'Format="HDF">{escape(fname)}:/x</DataItem>\n'

@@ -156,7 +156,9 @@ def test_end_time_is_honoured(end_time_run):
 
 def test_max_steps_is_honoured(tmp_path):
     out = tmp_path / "results"
-    res = run_parsph([CASE, *SMALL, "--max-steps", "3", "--out", out, "--quiet"], cwd=tmp_path)
+    # no output falls inside the first three steps (steps are clipped to land on output times)
+    res = run_parsph([CASE, *SMALL, "--max-steps", "3", "--set", "output_every=1.0", "--out", out,
+                      "--quiet"], cwd=tmp_path)
     assert res.returncode == 0, res.stderr
     assert res.stdout == ""  # --quiet: no progress lines
     s = json.loads((out / "summary.json").read_text())
