@@ -59,6 +59,8 @@ def _ceiling_kernels():
     """The bare pair loops, compiled with numba's on-disk cache (benchmarks/__pycache__)."""
     import numba
 
+    # Two copies of one loop on purpose: numba's on-disk cache does not key on compile flags, so
+    # compiling one function twice (with and without parallel=True) would share one cache entry.
     @numba.njit(cache=True)
     def density_njit(x, vol, indptr, indices, h, out):
         n = indptr.shape[0] - 1

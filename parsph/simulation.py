@@ -22,7 +22,7 @@ from .io.log import get_logger
 from .kernels import NeighbourList
 from .particles import Particles
 from .physics import Context, build_terms
-from .scene import SPECIES_NAMES
+from .scene import SPECIES, SPECIES_NAMES
 from .timing import Timers, read_steal, steal_percent
 
 SIGTERM_EXIT = 143
@@ -110,9 +110,7 @@ class Prepared:
         for bi, b in enumerate(s.blocks):
             lines.append(f"    block '{b.name}': {int(np.sum(g['block'] == bi))} {b.species} "
                          f"particles, material {b.material!r}")
-        p = Particles()
-        for name, (dt, comps) in self.fields.items():
-            p.add_field(name, dt, comps)
+        p = self.empty_particles()
         bpp = p.bytes_per_particle()
         nbrs = 4.0 / 3.0 * np.pi * (s.r_max / s.dx) ** 3
         ghost_frac = 0.15 if ranks > 1 else 0.05
@@ -148,14 +146,19 @@ class Prepared:
         lim = min([t.dt_limit(p) for t in self.terms] + [np.inf])
         return self.scene.cfl * lim
 
+    def empty_particles(self):
+        """No particles, but every field of the declared physics allocated."""
+        p = Particles()
+        for name, (dt, comps) in self.fields.items():
+            p.add_field(name, dt, comps)
+        return p
+
     def initial_particles(self, rank, size):
         """This rank's even share of the generated particles, with every field initialised."""
         g = self.generated
         n = len(g["x"])
         lo, hi = rank * n // size, (rank + 1) * n // size
-        p = Particles()
-        for name, (dt, comps) in self.fields.items():
-            p.add_field(name, dt, comps)
+        p = self.empty_particles()
         data = {k: np.zeros((hi - lo,) + v.shape[1:], dtype=v.dtype) for k, v in p.fields.items()}
         data["x"] = g["x"][lo:hi]
         data["gid"] = np.arange(lo, hi, dtype=np.int64)
@@ -201,19 +204,13 @@ class RunView:
         v = p.owned(name)
         if species is None:
             return v
-        return v[p.owned("species") == _species_id(species)]
+        return v[p.owned("species") == SPECIES[species]]
 
     def x(self, species=None):
         return self.field("x", species)
 
     def count(self, species=None):
         return self._sim.reducer.isum(len(self.field("gid", species)))
-
-
-def _species_id(name):
-    from .scene import SPECIES
-
-    return SPECIES[name]
 
 
 class Simulation:
@@ -255,10 +252,9 @@ class Simulation:
         else:
             a = prep.restart_attrs
             same = a["ranks"] == self.size
-            names = list(self._state_fields())
-            self.particles = prep.initial_particles(self.rank, self.size)  # allocates fields
-            data = read_rows(prep.restart, self.comm, names, same)
-            self.particles.set_owned({k: data[k] for k in self.particles.fields})
+            self.particles = prep.empty_particles()
+            data = read_rows(prep.restart, self.comm, list(self.particles.fields), same)
+            self.particles.set_owned(data)
             self.decomp.distribute(self.particles, cuts=a["cuts"] if same else None)
             self.t = float(a["t"])
             self.step = int(a["step"])
@@ -273,10 +269,6 @@ class Simulation:
         self.series = XdmfSeries(self.comm, self.out_dir, output_fields(s, self.terms))
         if self.restarted_from is not None:
             self.series.entries = self._restore_series()
-
-    def _state_fields(self):
-        return list(self.particles.fields) if hasattr(self, "particles") else \
-            ["x", "gid", "species", "block", "vol"] + list(self.prep.fields)
 
     def _restore_series(self):
         """Rebuild the XDMF entry list from the output files already on disk (before t)."""
