@@ -408,7 +408,7 @@ class Simulation:
                 flags = self.reducer.max(np.array([self.sigterm, wall_due, bad is not None], float))
                 if flags[2]:
                     raise SimulationError(f"field '{bad or '?'}' is not finite after step {self.step} "
-                                          f"(t = {self.t:.6g}); the last checkpoint holds the last good state")
+                                          f"(t = {self.t:.6g}); checkpoints written before hold good states")
                 if flags[0]:
                     status = "interrupted"
                     log.warning(f"SIGTERM received: writing a checkpoint at step {self.step} and stopping")
@@ -431,7 +431,7 @@ class Simulation:
                     log.info(self._progress(now - t_wall0, steps_this_run, t_start, end_time))
         finally:
             signal.signal(signal.SIGTERM, old_handler)
-        if self.output_index == 0 or self.series.entries[-1][0] < self.t:
+        if not self.series.entries or self.series.entries[-1][0] < self.t:
             self.write_output()
         self.write_checkpoint("end" if status == "completed" else "SIGTERM")
         wall = time.perf_counter() - t_wall0
