@@ -183,12 +183,13 @@ class Scene:
 
     RUN_CONTROL = ("dx", "h_over_dx", "cfl", "end_time", "max_steps", "output_every",
                    "checkpoint_every", "checkpoint_wall", "checkpoint_keep", "progress_every",
-                   "slab_axis", "rebalance_threshold", "dt")
+                   "slab_axis", "rebalance_threshold", "dt", "free_surface_shepard", "max_retries")
 
     def __init__(self, name, *, physics, dx, end_time, h_over_dx=1.2, cfl=0.25, dim=3,
                  domain=None, periodic=(), max_steps=None, output_every=None, output_fields=None,
                  checkpoint_every=0, checkpoint_wall=0.0, checkpoint_keep=2, progress_every=5.0,
-                 slab_axis=None, rebalance_threshold=0.10, dt=None, description=""):
+                 slab_axis=None, rebalance_threshold=0.10, dt=None, gravity=(0.0, 0.0, 0.0),
+                 free_surface_shepard=0.95, max_retries=3, description=""):
         self.name = str(name)
         self.physics = list(physics)
         self.dx = dx
@@ -208,6 +209,9 @@ class Scene:
         self.slab_axis = slab_axis
         self.rebalance_threshold = rebalance_threshold
         self.dt = dt
+        self.gravity = tuple(float(g) for g in gravity)
+        self.free_surface_shepard = free_surface_shepard
+        self.max_retries = max_retries
         self.description = description
         self.blocks = []
         self.report = None  # report(run) -> dict(metrics=..., reference=..., errors=...)

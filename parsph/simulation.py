@@ -236,6 +236,8 @@ class Simulation:
         self.next_output = 0.0
         self.sigterm = False
         self.moves = any(t.moves_particles for t in self.terms)
+        self.managed_layout = any(t.manages_layout for t in self.terms)
+        self.solvers = []
         self._setup()
 
     # ------------------------------------------------------------------ set-up
@@ -265,6 +267,14 @@ class Simulation:
         self.neighbours = None
         self._nbr_version = -1
         self.ctx = Context(self.particles, None, s, self.timers)
+        self.ctx.refresh = lambda names: self.decomp.require(self.particles, names)
+        self.ctx.update_layout = self._update_layout
+        self.ctx.numbering = self._numbering
+        self.ctx.linear_solver = self._linear_solver
+        self.ctx.reduce = self.reducer
+        if self.restarted_from is not None:
+            for term in self.terms:
+                term.restore(prep.restart_attrs.get("terms", {}).get(term.name, {}))
         self.n_global = self.reducer.isum(self.particles.n_own)
         self.series = XdmfSeries(self.comm, self.out_dir, output_fields(s, self.terms))
         if self.restarted_from is not None:
@@ -284,6 +294,22 @@ class Simulation:
                         for k, (dt, shape) in fields.items() if k not in ("x", "topology")}
                 entries.append((a["time"], os.path.basename(path), fields["x"][1][0], spec))
         return entries
+
+    def _update_layout(self):
+        self.decomp.update(self.particles)
+        return self._neighbours()
+
+    def _numbering(self, n_own):
+        offset = self.comm.exscan(int(n_own)) or 0
+        return offset, self.n_global if n_own == self.particles.n_own else self.reducer.isum(n_own)
+
+    def _linear_solver(self, prefix, defaults):
+        from .solvers.krylov import LinearSolver
+
+        solver = LinearSolver(self.comm, prefix, defaults)
+        self.solvers.append(solver)
+        self.log.info(f"linear solver {solver.describe()}")
+        return solver
 
     def _neighbours(self):
         if self._nbr_version != self.decomp.version:
@@ -313,7 +339,7 @@ class Simulation:
 
     def advance(self, dt):
         p = self.particles
-        if self.moves:
+        if self.moves and not self.managed_layout:
             self.decomp.update(p)
         self._neighbours()
         self.ctx.time = self.t
@@ -324,6 +350,35 @@ class Simulation:
             self.decomp.invalidate(term.writes)
         self.t += dt
         self.step += 1
+
+    def advance_with_retry(self, dt):
+        """One step; a term that raises RetryStep gets the step again with half the time step,
+        up to ``scene.max_retries`` times, then the run stops with a checkpoint of the last good
+        state."""
+        from .physics.flow import RetryStep
+
+        if not self.managed_layout:
+            self.advance(dt)
+            return dt
+        saved = {k: v.copy() for k, v in self.particles.owned_data().items()}
+        cuts = np.array(self.decomp.cuts)
+        states = [t.state() for t in self.terms]
+        for attempt in range(int(self.scene.max_retries) + 1):
+            try:
+                self.advance(dt)
+                return dt
+            except RetryStep as exc:
+                reason = str(exc)
+                self.particles.set_owned({k: v.copy() for k, v in saved.items()})
+                self.decomp.distribute(self.particles, cuts=cuts)
+                for term, st in zip(self.terms, states):
+                    term.restore(st)
+                if attempt < self.scene.max_retries:
+                    self.log.warning(f"step {self.step + 1}: {reason}; retrying with dt = {dt / 2:.4g}")
+                    dt = dt / 2
+        self.write_checkpoint("last good state before failure")
+        raise SimulationError(f"step {self.step + 1} failed {int(self.scene.max_retries) + 1} times "
+                              f"(last: {reason}); the checkpoint holds the state before it")
 
     def _nonfinite(self):
         p = self.particles
@@ -355,7 +410,8 @@ class Simulation:
                          dx=float(s.dx), h=float(s.h),
                          physics=self.scene.physics, output_index=self.output_index,
                          next_output=self.next_output if np.isfinite(self.next_output) else 1e300,
-                         reason=reason, version=__version__)
+                         reason=reason, version=__version__,
+                         terms={t.name: t.state() for t in self.terms})
             write_snapshot(self.comm, path, p.owned_data(), attrs, atomic=True)
             if self.rank == 0:
                 latest = os.path.join(self.ckpt_dir, "latest.h5")
@@ -418,8 +474,7 @@ class Simulation:
                 if flags[1]:
                     self.write_checkpoint("wall time")
                     last_ckpt_wall = time.perf_counter()
-                self.dt = self.time_step()
-                self.advance(self.dt)
+                self.dt = self.advance_with_retry(self.time_step())
                 steps_this_run += 1
                 if self.t >= self.next_output * (1 - 1e-12):
                     self.write_output()
@@ -431,6 +486,9 @@ class Simulation:
                     log.info(self._progress(now - t_wall0, steps_this_run, t_start, end_time))
         finally:
             signal.signal(signal.SIGTERM, old_handler)
+            for solver in self.solvers:  # PETSc destructors are collective: all ranks here
+                solver.destroy()
+            self.solvers = []
         if not self.series.entries or self.series.entries[-1][0] < self.t:
             self.write_output()
         self.write_checkpoint("end" if status == "completed" else "SIGTERM")
@@ -447,8 +505,9 @@ class Simulation:
         sim_rate = (self.t - t_start) / wall if wall > 0 else 0.0
         eta = (end_time - self.t) / sim_rate if sim_rate > 0 else float("inf")
         eta_s = _hms(eta) if np.isfinite(eta) else "?"
+        extra = "".join(f"  {ln}" for ln in (t.log_line() for t in self.terms) if ln)
         return (f"step {self.step:7d}  t = {self.t:.4e} / {end_time:.4e} s ({100 * frac:5.1f} %)  "
-                f"dt = {self.dt:.3e} s  {rate:7.2f} steps/s  ETA {eta_s}")
+                f"dt = {self.dt:.3e} s  {rate:7.2f} steps/s  ETA {eta_s}{extra}")
 
     # ------------------------------------------------------------------ summary
     def summary(self, wall, steps_this_run, status, steal):
@@ -498,6 +557,7 @@ class Simulation:
             "comm_share": comm_share,
             "steal_percent": steal,
             "restarted_from": self.restarted_from,
+            "terms": {t.name: t.report() for t in self.terms},
             "numba_jit": os.environ.get("NUMBA_DISABLE_JIT", "0") in ("", "0"),
             "command": self.argv,
         }

@@ -1,9 +1,10 @@
 """Physics terms by name.  A scene declares the names it needs; only those are assembled."""
 from ..errors import InputError
 from .base import Context, Term  # noqa: F401
+from .flow import IncompressibleFlow
 from .heat import HeatConduction
 
-REGISTRY = {cls.name: cls for cls in (HeatConduction,)}
+REGISTRY = {cls.name: cls for cls in (HeatConduction, IncompressibleFlow)}
 
 
 def build_terms(scene):

@@ -20,7 +20,16 @@ import numpy as np
 
 
 class Context:
-    """What a term sees during a step: particles, the neighbour list and the numerics."""
+    """What a term sees during a step: particles, the neighbour list, the numerics, and the
+    framework services a multi-phase term needs (no MPI object among them):
+
+    * ``refresh(names)``: bring the ghost values of ``names`` up to date (only stale ones move);
+    * ``update_layout()``: after the term moved particles, migrate them, rebuild the ghosts and
+      the neighbour list; returns the new neighbour list (``particles`` may be re-allocated);
+    * ``numbering(n_own)``: (offset, total) of a global row numbering of the owned particles;
+    * ``linear_solver(prefix, defaults)``: a distributed PETSc solver with an options prefix;
+    * ``reduce``: global sums / minima / maxima.
+    """
 
     def __init__(self, particles, neighbours, scene, timers):
         self.particles = particles
@@ -30,6 +39,11 @@ class Context:
         self.dim = scene.dim
         self.timers = timers
         self.time = 0.0
+        self.refresh = None
+        self.update_layout = None
+        self.numbering = None
+        self.linear_solver = None
+        self.reduce = None
 
 
 class Term:
@@ -40,6 +54,7 @@ class Term:
     writes = ()
     output = ()
     moves_particles = False
+    manages_layout = False   # a term that moves particles mid-step and calls update_layout
 
     def __init__(self, scene):
         self.scene = scene
@@ -52,3 +67,18 @@ class Term:
 
     def step(self, ctx, dt):
         raise NotImplementedError
+
+    def state(self):
+        """Scalars the term carries between steps (saved in checkpoints for exact restarts)."""
+        return {}
+
+    def restore(self, state):
+        pass
+
+    def log_line(self):
+        """A short line for the progress log (e.g. solver iterations), or ''."""
+        return ""
+
+    def report(self):
+        """Figures for summary.json (e.g. solver statistics); numbers only."""
+        return {}

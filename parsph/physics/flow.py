@@ -1,0 +1,390 @@
+"""Incompressible flow: the ISPH projection of thesis Secs. 4.2.1, 4.2.2, 4.3 and 4.4.
+
+Predictor-corrector step (Eqs. 4.58-4.61):
+
+    r*      = r^n + u^n dt                                                         (4.58)
+    u*      = u^n + (f_eta(u^n) + f_g + f_other) dt        at r*                    (4.59)
+    PPE for p* at r*                                     (4.48, 4.49, 4.68)
+    u^{n+1} = u* - (1/rho) grad p* dt                    (4.35 / 4.36 by 4.37)     (4.60)
+    r^{n+1} = r^n + (u^n + u^{n+1})/2 dt                                           (4.61)
+
+* Viscosity (4.38): f_eta,a = sum_b m_b (eta_a + eta_b)/(rho_a rho_b) F_ab u_ab, with the wall
+  particles' velocity replaced by Adami's extrapolation u~_w = 2 u_w - (1/S^l_a) sum_l V_l u_l W
+  (4.70, 4.71), so walls are no-slip.
+* PPE rows, each multiplied by -1 so that the diagonal is positive:
+  - liquid, S_a > threshold (bulk):  sum_b c_ab (p_a - p_b) = -sum_b (m_b/rho_a) u*_ab . grad W_ab / dt
+    with c_ab = V_b 4/(rho_a + rho_b) F_ab                                            (4.48)
+  - liquid, S_a <= threshold (free surface): the missing neighbours carry the external pressure
+    p_o:  beta_a p_a - sum_b c_ab p_b = RHS(4.48) + p_o (beta_a - sum_b c_ab), where beta_a is
+    the full-support sum (constant for a density-invariant material, here the lattice sum at
+    the scene's h/dx)                                                                  (4.49)
+  - solid with S^l_a > 1e-3 (wall rows): (4.48) over liquid neighbours only           (4.68)
+  - solid with S^l_a <= 1e-3 and S_a <= threshold (outer wall layers): (4.49), p_o = 0
+  - other solid particles: (4.48).
+* Pressure acceleration (4.35) in the bulk, (4.36) with p_o at the free surface (4.37).
+* Time step (4.66): 0.25 min(sqrt(h/|a|), h/|u|, h^2 rho/(2 eta)) over liquid particles (the
+  factor is the scene's ``cfl``).
+
+The external pressure ``p_ext`` is a per-particle field: the hook through which later physics
+(surface tension's Young-Laplace pressure, recoil pressure) set p_o.  It is zero unless a term
+writes it.  Solid and wall particles do not move.
+"""
+import math
+
+import numpy as np
+
+from ..errors import SimulationError
+from ..jit import njit, prange
+from ..kernels.operators import f_ab
+from ..kernels.wendland import alpha, dw, w
+from ..scene import SPECIES
+from ..solvers.krylov import SolveFailed
+from .base import Term
+
+LIQUID = SPECIES["liquid"]
+WALL_SHEPARD = 1e-3  # S^l above which a solid particle is a wall particle (Sec. 4.4.1)
+
+
+class RetryStep(Exception):
+    """The step could not be completed with this time step; the framework retries it smaller."""
+
+
+@njit(parallel=True)
+def shepard_split(x, vol, species, indptr, indices, h, dim, S, Sl):
+    """S_a over all neighbours (4.23) and S^l_a over liquid neighbours (4.69), self included."""
+    n = indptr.shape[0] - 1
+    a = alpha(h, dim)
+    w0 = w(0.0, h, a)
+    for i in prange(n):
+        s = vol[i] * w0
+        sl = vol[i] * w0 if species[i] == 0 else 0.0
+        for p in range(indptr[i], indptr[i + 1]):
+            j = indices[p]
+            d0 = x[i, 0] - x[j, 0]
+            d1 = x[i, 1] - x[j, 1]
+            d2 = x[i, 2] - x[j, 2]
+            wij = vol[j] * w(math.sqrt(d0 * d0 + d1 * d1 + d2 * d2), h, a)
+            s += wij
+            if species[j] == 0:
+                sl += wij
+        S[i] = s
+        Sl[i] = sl
+
+
+@njit(parallel=True)
+def wall_velocity(x, vol, u, species, Sl, indptr, indices, h, dim, out):
+    """u~ of Eqs. 4.70-4.71 for solid particles with S^l > 1e-3; u itself elsewhere."""
+    n = indptr.shape[0] - 1
+    a = alpha(h, dim)
+    for i in prange(n):
+        out[i, 0] = u[i, 0]
+        out[i, 1] = u[i, 1]
+        out[i, 2] = u[i, 2]
+        if species[i] == 0 or Sl[i] <= 1e-3:
+            continue
+        s0 = 0.0
+        s1 = 0.0
+        s2 = 0.0
+        for p in range(indptr[i], indptr[i + 1]):
+            j = indices[p]
+            if species[j] != 0:
+                continue
+            d0 = x[i, 0] - x[j, 0]
+            d1 = x[i, 1] - x[j, 1]
+            d2 = x[i, 2] - x[j, 2]
+            wij = vol[j] * w(math.sqrt(d0 * d0 + d1 * d1 + d2 * d2), h, a)
+            s0 += wij * u[j, 0]
+            s1 += wij * u[j, 1]
+            s2 += wij * u[j, 2]
+        out[i, 0] = 2.0 * u[i, 0] - s0 / Sl[i]
+        out[i, 1] = 2.0 * u[i, 1] - s1 / Sl[i]
+        out[i, 2] = 2.0 * u[i, 2] - s2 / Sl[i]
+
+
+@njit(parallel=True)
+def viscous_accel(x, vol, rho, eta, u, uw, species, indptr, indices, h, dim, out):
+    """f_eta of Eq. 4.38 for liquid particles, wall neighbours at their velocity u~ (4.71)."""
+    n = indptr.shape[0] - 1
+    a = alpha(h, dim)
+    for i in prange(n):
+        out[i, 0] = 0.0
+        out[i, 1] = 0.0
+        out[i, 2] = 0.0
+        if species[i] != 0:
+            continue
+        for p in range(indptr[i], indptr[i + 1]):
+            j = indices[p]
+            d0 = x[i, 0] - x[j, 0]
+            d1 = x[i, 1] - x[j, 1]
+            d2 = x[i, 2] - x[j, 2]
+            r = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+            c = vol[j] * (eta[i] + eta[j]) / rho[i] * f_ab(r, dw(r, h, a), h)
+            if species[j] == 0:
+                out[i, 0] += c * (u[i, 0] - u[j, 0])
+                out[i, 1] += c * (u[i, 1] - u[j, 1])
+                out[i, 2] += c * (u[i, 2] - u[j, 2])
+            else:
+                out[i, 0] += c * (u[i, 0] - uw[j, 0])
+                out[i, 1] += c * (u[i, 1] - uw[j, 1])
+                out[i, 2] += c * (u[i, 2] - uw[j, 2])
+
+
+@njit
+def ppe_assemble(x, vol, rho, u, p_ext, species, S, Sl, pidx, indptr, indices, h, dim, dt,
+                 thr, beta0):
+    """CSR rows of the PPE (global columns), multiplied by -1; returns (ptr, cols, vals, rhs, kind).
+
+    ``kind``: 0 liquid bulk (4.48), 1 liquid free surface (4.49), 2 wall (4.68), 3 outer wall
+    layer (4.49, p_o = 0), 4 other solid (4.48).  Duplicate columns (a particle reached twice
+    through periodic images) are summed."""
+    n = indptr.shape[0] - 1
+    a = alpha(h, dim)
+    ptr = np.zeros(n + 1, np.int64)
+    cap = indptr[n] + n
+    cols = np.empty(cap, np.int64)
+    vals = np.empty(cap)
+    rhs = np.zeros(n)
+    kind = np.zeros(n, np.int8)
+    k = 0
+    for i in range(n):
+        liquid_i = species[i] == 0
+        if liquid_i:
+            kd = 0 if S[i] > thr else 1
+        elif Sl[i] > 1e-3:
+            kd = 2
+        elif S[i] <= thr:
+            kd = 3
+        else:
+            kd = 4
+        kind[i] = kd
+        start = k
+        cols[k] = pidx[i]
+        vals[k] = 0.0
+        k += 1
+        diag = 0.0
+        csum = 0.0
+        div = 0.0
+        for q in range(indptr[i], indptr[i + 1]):
+            j = indices[q]
+            if kd == 2 and species[j] != 0:
+                continue
+            d0 = x[i, 0] - x[j, 0]
+            d1 = x[i, 1] - x[j, 1]
+            d2 = x[i, 2] - x[j, 2]
+            r = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+            dwr = dw(r, h, a)
+            c = vol[j] * 4.0 / (rho[i] + rho[j]) * f_ab(r, dwr, h)
+            csum += c
+            if r > 0.0:
+                g = dwr / r
+                div += vol[j] * rho[j] / rho[i] * g * (
+                    (u[i, 0] - u[j, 0]) * d0 + (u[i, 1] - u[j, 1]) * d1 + (u[i, 2] - u[j, 2]) * d2)
+            cols[k] = pidx[j]
+            vals[k] = c  # -(-c): the row is negated
+            k += 1
+        b = -div / dt
+        if kd == 1 or kd == 3:
+            beta = 2.0 * beta0 / rho[i]
+            po = p_ext[i] if kd == 1 else 0.0
+            diag = beta
+            b += po * (beta - csum)
+        else:
+            diag = csum
+        vals[start] = -diag
+        rhs[i] = -b
+        # sort the row by column (insertion sort: rows are short) and merge duplicates
+        for s in range(start + 1, k):
+            cc = cols[s]
+            vv = vals[s]
+            t = s - 1
+            while t >= start and cols[t] > cc:
+                cols[t + 1] = cols[t]
+                vals[t + 1] = vals[t]
+                t -= 1
+            cols[t + 1] = cc
+            vals[t + 1] = vv
+        m = start
+        for s in range(start + 1, k):
+            if cols[s] == cols[m]:
+                vals[m] += vals[s]
+            else:
+                m += 1
+                cols[m] = cols[s]
+                vals[m] = vals[s]
+        k = m + 1
+        ptr[i + 1] = k
+    return ptr, cols[:k].copy(), vals[:k].copy(), rhs, kind
+
+
+@njit(parallel=True)
+def pressure_accel(x, vol, rho, p, p_ext, species, S, thr, indptr, indices, h, dim, out):
+    """-(1/rho) grad p for liquid particles: Eq. 4.35 in the bulk, 4.36 at the surface (4.37)."""
+    n = indptr.shape[0] - 1
+    a = alpha(h, dim)
+    for i in prange(n):
+        out[i, 0] = 0.0
+        out[i, 1] = 0.0
+        out[i, 2] = 0.0
+        if species[i] != 0:
+            continue
+        surface = S[i] <= thr
+        pa = p[i] / (rho[i] * rho[i])
+        for q in range(indptr[i], indptr[i + 1]):
+            j = indices[q]
+            d0 = x[i, 0] - x[j, 0]
+            d1 = x[i, 1] - x[j, 1]
+            d2 = x[i, 2] - x[j, 2]
+            r = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+            if r == 0.0:
+                continue
+            mb = rho[j] * vol[j]
+            if surface:
+                c = mb * (p[j] - p_ext[i]) / (rho[j] * rho[j])
+            else:
+                c = mb * (pa + p[j] / (rho[j] * rho[j]))
+            g = -c * dw(r, h, a) / r
+            out[i, 0] += g * d0
+            out[i, 1] += g * d1
+            out[i, 2] += g * d2
+
+
+def lattice_beta(h_over_dx, dx, dim=3):
+    """sum_b V_b F_ab over a full cubic lattice (the full-support sum in beta of Eq. 4.49)."""
+    h = h_over_dx * dx
+    m = int(np.ceil(2 * h_over_dx)) + 1
+    g = np.arange(-m, m + 1) * dx
+    X, Y, Z = np.meshgrid(g, g, g, indexing="ij")
+    r = np.sqrt(X ** 2 + Y ** 2 + Z ** 2).ravel()
+    r = r[(r > 0) & (r < 2 * h)]
+    a = 21.0 / (16.0 * np.pi * h ** 3)
+    q = r / h
+    dwdr = a / h * (-5.0 * q * (1.0 - 0.5 * q) ** 3)
+    return float(np.sum(dx ** 3 * r * dwdr / (r * r + 0.01 * h * h)))
+
+
+class IncompressibleFlow(Term):
+    name = "flow"
+    material_properties = ("rho", "eta")
+    fields = {"u": (np.float64, 3), "u0": (np.float64, 3), "x0": (np.float64, 3),
+              "p": (np.float64, 1), "p_ext": (np.float64, 1), "rho": (np.float64, 1),
+              "eta": (np.float64, 1), "shepard": (np.float64, 1), "shepard_l": (np.float64, 1),
+              "u_wall": (np.float64, 3), "pidx": (np.int64, 1)}
+    reads = ()          # refreshes its own ghosts between its phases
+    writes = ("x", "u", "p")
+    output = ("u", "p", "shepard")
+    moves_particles = True
+    manages_layout = True
+
+    PPE_DEFAULTS = {"ksp_type": "bcgs", "pc_type": "hypre", "ksp_rtol": 1e-8, "ksp_max_it": 1000}
+
+    def __init__(self, scene):
+        super().__init__(scene)
+        self.g = np.asarray(getattr(scene, "gravity", (0.0, 0.0, 0.0)), float)
+        self.thr = float(getattr(scene, "free_surface_shepard", 0.95))
+        self.beta0 = lattice_beta(scene.h_over_dx, float(scene.dx), scene.dim)
+        self.solver = None
+        self.a_max = float(np.linalg.norm(self.g))
+        self.last = {}
+        self.stats = {"solves": 0, "iterations": 0, "iterations_max": 0, "assemble_s": 0.0,
+                      "solve_s": 0.0, "retries": 0}
+
+    def initialise(self, particles, scene):
+        blocks = particles.owned("block")
+        for bi, b in enumerate(scene.blocks):
+            sel = blocks == bi
+            if sel.any():
+                for prop in ("rho", "eta"):
+                    particles.owned(prop)[sel] = b.material.value(prop, n=int(sel.sum()))
+
+    def dt_limit(self, particles):
+        liquid = particles.owned("species") == LIQUID
+        if not liquid.any():
+            return np.inf
+        h = self.scene.h
+        rho = particles.owned("rho")[liquid]
+        eta = particles.owned("eta")[liquid]
+        lim = float(np.min(h * h * rho / (2.0 * eta)))
+        umax = float(np.max(np.linalg.norm(particles.owned("u")[liquid], axis=1)))
+        if umax > 0:
+            lim = min(lim, h / umax)
+        if self.a_max > 0:
+            lim = min(lim, math.sqrt(h / self.a_max))
+        return lim
+
+    def step(self, ctx, dt):
+        if self.solver is None:
+            self.solver = ctx.linear_solver("ppe_", self.PPE_DEFAULTS)
+        p = ctx.particles
+        n = p.n_own
+        liquid = p.owned("species") == LIQUID
+        p.owned("x0")[:] = p.owned("x")
+        p.owned("u0")[:] = p.owned("u")
+        x = p.owned("x")
+        x[liquid] += dt * p.owned("u0")[liquid]                                    # (4.58)
+        nb = ctx.update_layout()
+        p = ctx.particles
+        n = p.n_own
+        liquid = p.owned("species") == LIQUID
+        ctx.refresh(["species", "rho", "eta", "u"])
+        h, dim = ctx.h, ctx.dim
+        S, Sl = p.owned("shepard"), p.owned("shepard_l")
+        shepard_split(p["x"], p["vol"], p["species"], nb.indptr, nb.indices, h, dim, S, Sl)
+        ctx.refresh(["shepard_l"])
+        wall_velocity(p["x"], p["vol"], p["u"], p["species"], p["shepard_l"], nb.indptr,
+                      nb.indices, h, dim, p["u_wall"][:n])
+        ctx.refresh(["u_wall"])
+        acc = np.empty((n, 3))
+        viscous_accel(p["x"], p["vol"], p["rho"], p["eta"], p["u"], p["u_wall"], p["species"],
+                      nb.indptr, nb.indices, h, dim, acc)
+        u = p.owned("u")
+        u[liquid] = p.owned("u0")[liquid] + dt * (acc[liquid] + self.g)             # (4.59)
+        ctx.refresh(["u"])
+        offset, n_global = ctx.numbering(n)
+        p.owned("pidx")[:] = offset + np.arange(n)
+        ctx.refresh(["pidx", "p_ext"])
+        ptr, cols, vals, rhs, kind = ppe_assemble(
+            p["x"], p["vol"], p["rho"], p["u"], p["p_ext"], p["species"], S, Sl, p["pidx"],
+            nb.indptr, nb.indices, h, dim, dt, self.thr, self.beta0)
+        try:
+            sol, info = self.solver.solve(n, n_global, ptr, cols, vals, rhs, p.owned("p"))
+        except SolveFailed as exc:
+            self.stats["retries"] += 1
+            raise RetryStep(str(exc)) from exc
+        p.owned("p")[:] = sol
+        self.last = info
+        st = self.stats
+        st["solves"] += 1
+        st["iterations"] += info["iterations"]
+        st["iterations_max"] = max(st["iterations_max"], info["iterations"])
+        st["assemble_s"] += info["assemble_s"]
+        st["solve_s"] += info["solve_s"]
+        ctx.refresh(["p"])
+        pressure_accel(p["x"], p["vol"], p["rho"], p["p"], p["p_ext"], p["species"], S, self.thr,
+                       nb.indptr, nb.indices, h, dim, acc)
+        u[liquid] += dt * acc[liquid]                                                # (4.60)
+        x = p.owned("x")
+        x[liquid] = p.owned("x0")[liquid] + 0.5 * dt * (p.owned("u0")[liquid] + u[liquid])  # (4.61)
+        du = (u[liquid] - p.owned("u0")[liquid]) / dt
+        local = float(np.max(np.linalg.norm(du, axis=1))) if len(du) else 0.0
+        self.a_max = max(float(np.linalg.norm(self.g)), ctx.reduce.max(local))
+        if not np.all(np.isfinite(sol)):
+            raise SimulationError("the pressure solution is not finite")
+
+    def state(self):
+        return {"a_max": self.a_max}
+
+    def restore(self, state):
+        self.a_max = float(state.get("a_max", self.a_max))
+
+    def report(self):
+        st = dict(self.stats)
+        st["iterations_mean"] = st["iterations"] / st["solves"] if st["solves"] else 0.0
+        st["a_max"] = self.a_max
+        return st
+
+    def log_line(self):
+        if not self.last:
+            return ""
+        i = self.last
+        return (f"ppe: {i['iterations']} it, residual {i['residual']:.2e}, "
+                f"assemble {i['assemble_s'] * 1e3:.1f} ms, solve {i['solve_s'] * 1e3:.1f} ms")
