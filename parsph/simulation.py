@@ -38,6 +38,8 @@ class Prepared:
         self.terms = build_terms(scene)
         self.generated = scene.generate()
         self.domain = scene.domain_bounds(self.generated["x"])
+        for term in self.terms:
+            term.check(scene, self.generated)
         self.fields = {}
         for term in self.terms:
             self.fields.update(term.fields)
@@ -235,6 +237,7 @@ class Simulation:
         self.output_index = 0
         self.next_output = 0.0
         self.sigterm = False
+        self.dt_first = None
         self.moves = any(t.moves_particles for t in self.terms)
         self.managed_layout = any(t.manages_layout for t in self.terms)
         self.solvers = []
@@ -267,7 +270,7 @@ class Simulation:
         self.neighbours = None
         self._nbr_version = -1
         self.ctx = Context(self.particles, None, s, self.timers)
-        self.ctx.refresh = lambda names: self.decomp.require(self.particles, names)
+        self.ctx.refresh = self._refresh_now
         self.ctx.update_layout = self._update_layout
         self.ctx.numbering = self._numbering
         self.ctx.linear_solver = self._linear_solver
@@ -294,6 +297,11 @@ class Simulation:
                         for k, (dt, shape) in fields.items() if k not in ("x", "topology")}
                 entries.append((a["time"], os.path.basename(path), fields["x"][1][0], spec))
         return entries
+
+    def _refresh_now(self, names):
+        """A term's explicit refresh: it has just written ``names`` (or needs them current)."""
+        self.decomp.invalidate(names)
+        self.decomp.require(self.particles, names)
 
     def _update_layout(self):
         self.decomp.update(self.particles)
@@ -330,6 +338,12 @@ class Simulation:
             dt = s.cfl * self.reducer.min(lim)
         if not np.isfinite(dt) or dt <= 0:
             raise SimulationError(f"time step is {dt} at step {self.step} (t = {self.t:g})")
+        if self.dt_first is None:
+            self.dt_first = dt
+        elif dt < 1e-6 * self.dt_first:  # a CFL step that collapses means the state blew up
+            raise SimulationError(f"the time step collapsed to {dt:.3e} s at step {self.step} "
+                                  f"(t = {self.t:g}; the run started with {self.dt_first:.3e} s): "
+                                  "velocities or accelerations have grown without bound")
         # land exactly on the end time and on output times (transient comparisons need them)
         for target in (s.end_time, self.next_output):
             remaining = target - self.t

@@ -23,7 +23,8 @@ class Context:
     """What a term sees during a step: particles, the neighbour list, the numerics, and the
     framework services a multi-phase term needs (no MPI object among them):
 
-    * ``refresh(names)``: bring the ghost values of ``names`` up to date (only stale ones move);
+    * ``refresh(names)``: send the current owned values of ``names`` to their ghosts (call it
+      right after writing them, before a pair loop reads them);
     * ``update_layout()``: after the term moved particles, migrate them, rebuild the ghosts and
       the neighbour list; returns the new neighbour list (``particles`` may be re-allocated);
     * ``numbering(n_own)``: (offset, total) of a global row numbering of the owned particles;
@@ -61,6 +62,10 @@ class Term:
 
     def initialise(self, particles, scene):
         pass
+
+    def check(self, scene, generated):
+        """Raise InputError for a scene this term cannot run (called before anything is written;
+        ``generated`` holds every particle's ``x``, ``species`` and ``block``)."""
 
     def dt_limit(self, particles):
         return np.inf

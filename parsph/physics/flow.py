@@ -33,7 +33,7 @@ import math
 
 import numpy as np
 
-from ..errors import SimulationError
+from ..errors import InputError, SimulationError
 from ..jit import njit, prange
 from ..kernels.operators import f_ab
 from ..kernels.wendland import alpha, dw, w
@@ -295,6 +295,41 @@ class IncompressibleFlow(Term):
             if sel.any():
                 for prop in ("rho", "eta"):
                     particles.owned(prop)[sel] = b.material.value(prop, n=int(sel.sum()))
+
+    def check(self, scene, generated):
+        if not np.any(generated["species"] == LIQUID):
+            raise InputError("blocks", "at least one liquid block for physics 'flow'",
+                             "only solid and wall particles")
+        if not 0.0 < self.thr < 1.5:
+            raise InputError("free_surface_shepard", "a Shepard threshold between 0 and 1.5",
+                             self.thr)
+        if self.g.shape != (3,) or not np.all(np.isfinite(self.g)):
+            raise InputError("gravity", "three finite components", tuple(self.g))
+        self._check_petsc_options()
+
+    def _check_petsc_options(self):
+        """Options PETSc rejects (an unknown solver type, say) stop the run before its first
+        step; the KSP is created on one process only, so no rank can hang here."""
+        from ..solvers.options import apply_defaults, command_line, petsc
+
+        PETSc = petsc()
+        apply_defaults("ppe_", self.PPE_DEFAULTS)
+        ksp = PETSc.KSP().create(comm=PETSc.COMM_SELF)
+        try:
+            ksp.setOptionsPrefix("ppe_")
+            A = PETSc.Mat().createAIJ(size=(1, 1), nnz=1, comm=PETSc.COMM_SELF)
+            A.setValue(0, 0, 1.0)
+            A.assemble()
+            ksp.setOperators(A)
+            ksp.setFromOptions()
+            ksp.setUp()
+            A.destroy()
+        except PETSc.Error as exc:
+            given = " ".join(a for a in command_line() if a.startswith("-ppe_") or not a.startswith("-"))
+            raise InputError("PETSc options (prefix ppe_)", "options PETSc accepts",
+                             f"PETSc error {exc.ierr} for '{given}'") from exc
+        finally:
+            ksp.destroy()
 
     def dt_limit(self, particles):
         liquid = particles.owned("species") == LIQUID

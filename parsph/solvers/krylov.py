@@ -67,6 +67,8 @@ class LinearSolver:
                                         size=(n_own, n_global), comm=self.comm)
         x = PETSc.Vec().createWithArray(np.array(x0, dtype=PETSc.ScalarType),
                                         size=(n_own, n_global), comm=self.comm)
+        if self.A is not None and self.A.getLocalSize() != A.getLocalSize():
+            self.ksp.reset()   # particles migrated: the local sizes changed, PETSc needs a reset
         self.ksp.setOperators(A)
         t1 = time.perf_counter()
         self.ksp.solve(b, x)

@@ -21,6 +21,11 @@ def set_command_line(args):
         _insert(opts, _ARGS)
 
 
+def command_line():
+    """The PETSc arguments given on the command line."""
+    return list(_ARGS)
+
+
 def _insert(opts, args):
     i = 0
     while i < len(args):

@@ -7,6 +7,15 @@ from pathlib import Path
 import pytest
 from mpi4py import MPI
 
+# PetscInitialize is collective over COMM_WORLD: initialise PETSc on every rank before a test
+# runs a one-rank (COMM_SELF) comparison on rank 0 alone, or that rank would wait for the others.
+try:
+    from parsph.solvers.options import petsc
+
+    petsc()
+except ImportError:  # petsc4py is optional; tests that need it skip themselves
+    pass
+
 
 @pytest.fixture
 def shared_tmp():

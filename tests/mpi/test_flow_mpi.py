@@ -1,0 +1,39 @@
+"""Flow on one and two ranks: the slab boundary cuts through the free surface, the bottom and
+two side walls of the hydrostatic tank.  Pressure and velocity agree to the solver tolerance
+(BiCGSTAB + BoomerAMG at rtol 1e-8; the rows are in another order on two ranks, and hypre's
+coarsening depends on the partition, so the answers differ at that level, not at round-off)."""
+import numpy as np
+import pytest
+from mpi4py import MPI
+
+from parsph.api import run_case
+from tests.helpers import ROOT, by_gid
+
+HYDRO = ROOT / "cases" / "validation" / "hydrostatic.py"
+
+
+@pytest.mark.mpi(min_size=2)
+@pytest.mark.timeout(300, method="thread")
+def test_flow_one_vs_two_ranks(shared_tmp):
+    comm = MPI.COMM_WORLD
+    sets = {"dx": 0.1}
+    if comm.rank == 0:
+        run_case(HYDRO, MPI.COMM_SELF, out=str(shared_tmp / "one"), sets=sets, max_steps=10)
+    comm.Barrier()
+    s2 = run_case(HYDRO, comm, out=str(shared_tmp / "two"), sets=sets, max_steps=10)
+    if comm.rank == 0:
+        d = s2["decomposition"]
+        assert min(d["owned"]) > 0
+        cut = d["cuts"][1]
+        # the cut lies inside the tank: it crosses the liquid (free surface) and the walls
+        assert 0.0 < cut < 0.5
+        p1, u1, x1 = by_gid(shared_tmp / "one" / "checkpoints" / "latest.h5", "p", "u", "x")
+        p2, u2, x2 = by_gid(shared_tmp / "two" / "checkpoints" / "latest.h5", "p", "u", "x")
+        scale_p = np.abs(p1).max()
+        scale_u = np.abs(u1).max()
+        assert scale_u > 0  # the liquid moved: the comparison is not trivial
+        # 10 steps at rtol 1e-8: differences of 1e-6 of the scale allow the solver's
+        # tolerance to accumulate over the steps, far below the physics (1e-2 of the scale)
+        assert np.abs(p1 - p2).max() < 1e-6 * scale_p
+        assert np.abs(u1 - u2).max() < 1e-6 * scale_u
+        assert np.abs(x1 - x2).max() < 1e-9

@@ -1,0 +1,81 @@
+"""Incompressible flow: restart exactness, failure handling and bad input.
+
+The hydrostatic column (cases/validation/hydrostatic.py) at dx = 0.1 is the small scene.
+"""
+import json
+import subprocess
+import sys
+
+import h5py
+import numpy as np
+from mpi4py import MPI
+
+from parsph.api import run_case
+from tests.helpers import ROOT
+
+HYDRO = ROOT / "cases" / "validation" / "hydrostatic.py"
+SMALL = {"dx": 0.1}
+
+
+def _parsph(*args, timeout=180):
+    return subprocess.run([sys.executable, "-m", "parsph", str(HYDRO), *map(str, args)], cwd=ROOT,
+                          capture_output=True, text=True, timeout=timeout)
+
+
+def test_flow_restart_continues_bit_for_bit(tmp_path):
+    a = run_case(HYDRO, MPI.COMM_SELF, out=str(tmp_path / "a"), sets=SMALL, max_steps=8)
+    run_case(HYDRO, MPI.COMM_SELF, out=str(tmp_path / "b"), sets=SMALL, max_steps=4)
+    b = run_case(HYDRO, MPI.COMM_SELF, out=str(tmp_path / "b"), sets=SMALL, max_steps=8,
+                 restart=str(tmp_path / "b"))
+    assert a["steps"] == b["steps"] == 8 and a["sim_time"] == b["sim_time"]
+    with h5py.File(tmp_path / "a" / "checkpoints" / "latest.h5") as fa, \
+            h5py.File(tmp_path / "b" / "checkpoints" / "latest.h5") as fb:
+        for k in ("x", "u", "p", "gid"):
+            assert np.array_equal(fa[k][:], fb[k][:]), k
+    # the solver really ran and converged every step
+    st = a["terms"]["flow"]
+    assert st["solves"] == 8 and st["retries"] == 0 and st["iterations_max"] < 100
+
+
+def test_diverging_solver_retries_then_stops_with_checkpoint(tmp_path):
+    """CG assumes a symmetric matrix; the PPE with free-surface and wall rows is not one, and CG
+    with GAMG diverges on it.  The run retries with half the time step three times, then stops
+    with exit status 1 and a checkpoint of the state before the failed step."""
+    out = tmp_path / "cg"
+    res = _parsph("--out", out, "--set", "dx=0.1", "--max-steps", "3", "--quiet",
+                  "-ppe_ksp_type", "cg", "-ppe_pc_type", "gamg")
+    text = res.stdout + res.stderr
+    assert res.returncode == 1, text
+    log = (out / "run.log").read_text()
+    assert log.count("retrying with dt") == 3
+    assert "DIVERGED" in log
+    with h5py.File(out / "checkpoints" / "latest.h5") as f:
+        assert json.loads(f.attrs["reason"]) == "last good state before failure"
+        assert json.loads(f.attrs["step"]) == 0          # nothing after the last good state
+        assert np.all(f["u"][:] == 0)                     # the state before the failed step
+    assert not (out / "summary.json").exists()
+
+
+def test_rejected_petsc_option_is_bad_input(tmp_path):
+    out = tmp_path / "bad"
+    res = _parsph("--out", out, "--set", "dx=0.1", "-ppe_ksp_type", "no_such_solver")
+    assert res.returncode == 2, res.stdout + res.stderr
+    assert "PETSc options (prefix ppe_)" in res.stderr and "no_such_solver" in res.stderr
+    assert not out.exists()
+
+
+def test_walls_without_liquid_is_bad_input(tmp_path):
+    case = tmp_path / "dry.py"
+    case.write_text(HYDRO.read_text().replace(
+        'scene.add("liquid", Box((0, 0, 0), (W, W, H)), species="liquid", material=liquid)', ""))
+    res = subprocess.run([sys.executable, "-m", "parsph", str(case), "--out", str(tmp_path / "o"),
+                          "--set", "dx=0.1"], cwd=ROOT, capture_output=True, text=True, timeout=120)
+    assert res.returncode == 2 and "at least one liquid block" in res.stderr, res.stderr
+    assert not (tmp_path / "o").exists()
+
+
+def test_non_positive_viscosity_is_bad_input(tmp_path):
+    res = _parsph("--out", tmp_path / "v", "--set", "eta=0.0")
+    assert res.returncode == 2 and "eta" in res.stderr, res.stderr
+    res = _parsph("--out", tmp_path / "r", "--set", "rho=-1.0")
+    assert res.returncode == 2 and "rho" in res.stderr, res.stderr
