@@ -265,7 +265,7 @@ def lattice_beta(h_over_dx, dx, dim=3):
 class IncompressibleFlow(Term):
     name = "flow"
     material_properties = ("rho", "eta")
-    fields = {"u": (np.float64, 3), "u0": (np.float64, 3), "x0": (np.float64, 3),
+    fields = {"u": (np.float64, 3), "u0": (np.float64, 3),
               "p": (np.float64, 1), "p_ext": (np.float64, 1), "rho": (np.float64, 1),
               "eta": (np.float64, 1), "shepard": (np.float64, 1), "shepard_l": (np.float64, 1),
               "u_wall": (np.float64, 3), "pidx": (np.int64, 1)}
@@ -352,7 +352,6 @@ class IncompressibleFlow(Term):
         p = ctx.particles
         n = p.n_own
         liquid = p.owned("species") == LIQUID
-        p.owned("x0")[:] = p.owned("x")
         p.owned("u0")[:] = p.owned("u")
         x = p.owned("x")
         x[liquid] += dt * p.owned("u0")[liquid]                                    # (4.58)
@@ -380,13 +379,31 @@ class IncompressibleFlow(Term):
         ptr, cols, vals, rhs, kind = ppe_assemble(
             p["x"], p["vol"], p["rho"], p["u"], p["p_ext"], p["species"], S, Sl, p["pidx"],
             nb.indptr, nb.indices, h, dim, dt, self.thr, self.beta0)
+        # A liquid without any free-surface row, enclosed by walls whose rows (4.68) see only
+        # liquid, is a pure Neumann problem: its pressure is fixed only up to a constant.
+        # Then the right-hand side is projected onto the range (zero mean over the block), the
+        # constant is declared as the matrix's null space, and the level is set so that the
+        # lowest pressure of the block is p_o = 0 (a positive pressure field keeps the
+        # conservative gradient of Eq. 4.35 free of tensile clumping).
+        block = (kind == 0) | (kind == 2)
+        closed = ctx.reduce.isum(int(np.sum(kind == 1))) == 0
+        nullspace = None
+        if closed:
+            nb_block = ctx.reduce.isum(int(block.sum()))
+            rhs[block] -= ctx.reduce.sum(float(rhs[block].sum())) / nb_block
+            nullspace = block
         try:
-            sol, info = self.solver.solve(n, n_global, ptr, cols, vals, rhs, p.owned("p"))
+            sol, info = self.solver.solve(n, n_global, ptr, cols, vals, rhs, p.owned("p"),
+                                          nullspace=nullspace)
         except SolveFailed as exc:
             self.stats["retries"] += 1
             raise RetryStep(str(exc)) from exc
+        if closed:
+            low = ctx.reduce.min(float(sol[block].min()) if block.any() else np.inf)
+            sol[block] -= low
         p.owned("p")[:] = sol
         self.last = info
+        self.closed = closed
         st = self.stats
         st["solves"] += 1
         st["iterations"] += info["iterations"]
@@ -397,8 +414,10 @@ class IncompressibleFlow(Term):
         pressure_accel(p["x"], p["vol"], p["rho"], p["p"], p["p_ext"], p["species"], S, self.thr,
                        nb.indptr, nb.indices, h, dim, acc)
         u[liquid] += dt * acc[liquid]                                                # (4.60)
+        # (4.61) r^{n+1} = r^n + (u^n + u^{n+1}) dt/2 = r* + (u^{n+1} - u^n) dt/2, written from
+        # r* so that positions wrapped on periodic axes by update_layout stay wrapped
         x = p.owned("x")
-        x[liquid] = p.owned("x0")[liquid] + 0.5 * dt * (p.owned("u0")[liquid] + u[liquid])  # (4.61)
+        x[liquid] += 0.5 * dt * (u[liquid] - p.owned("u0")[liquid])
         du = (u[liquid] - p.owned("u0")[liquid]) / dt
         local = float(np.max(np.linalg.norm(du, axis=1))) if len(du) else 0.0
         self.a_max = max(float(np.linalg.norm(self.g)), ctx.reduce.max(local))

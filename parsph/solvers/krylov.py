@@ -55,8 +55,11 @@ class LinearSolver:
         pc = self.ksp.getPC()
         return f"{self.prefix}: ksp {self.ksp.getType()}, pc {pc.getType()}, rtol {self.ksp.getTolerances()[0]:g}"
 
-    def solve(self, n_own, n_global, indptr, cols, vals, rhs, x0):
-        """Solve with the owned rows (``indptr``, global ``cols``, ``vals``); warm start ``x0``."""
+    def solve(self, n_own, n_global, indptr, cols, vals, rhs, x0, nullspace=None):
+        """Solve with the owned rows (``indptr``, global ``cols``, ``vals``); warm start ``x0``.
+
+        ``nullspace``: a boolean mask of the owned rows on which the constant vector is in the
+        matrix's null space (a pure Neumann block); the right-hand side must be consistent."""
         PETSc = self.PETSc
         t0 = time.perf_counter()
         A = PETSc.Mat().createAIJ(size=((n_own, n_global), (n_own, n_global)),
@@ -67,6 +70,14 @@ class LinearSolver:
                                         size=(n_own, n_global), comm=self.comm)
         x = PETSc.Vec().createWithArray(np.array(x0, dtype=PETSc.ScalarType),
                                         size=(n_own, n_global), comm=self.comm)
+        ns = None
+        if nullspace is not None:
+            v = PETSc.Vec().createWithArray(np.asarray(nullspace, dtype=PETSc.ScalarType),
+                                            size=(n_own, n_global), comm=self.comm)
+            v.normalize()
+            ns = PETSc.NullSpace().create(vectors=[v], comm=self.comm)
+            A.setNullSpace(ns)
+            v.destroy()
         if self.A is not None and self.A.getLocalSize() != A.getLocalSize():
             self.ksp.reset()   # particles migrated: the local sizes changed, PETSc needs a reset
         self.ksp.setOperators(A)
@@ -79,7 +90,7 @@ class LinearSolver:
                 "reason_name": _reason_name(PETSc, reason), "assemble_s": t1 - t0,
                 "solve_s": t2 - t1}
         out = x.getArray().copy()
-        for obj in (b, x):
+        for obj in (b, x) + ((ns,) if ns is not None else ()):
             obj.destroy()
         if self.A is not None:
             self.A.destroy()
