@@ -40,6 +40,9 @@ def _convert(name, text, default):
         val = ast.literal_eval(text)
     except (ValueError, SyntaxError):
         val = text
+    if isinstance(default, str):
+        # a text setting takes the text as given ("4.41", "ppe"), or a quoted Python string
+        return val if isinstance(val, str) else str(text)
     if default is None or isinstance(val, type(default)):
         return val
     if isinstance(default, bool):

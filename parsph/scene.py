@@ -179,17 +179,20 @@ class Scene:
     of wall time, 0 = off), ``checkpoint_keep`` (how many step checkpoints to keep),
     ``progress_every`` (seconds between progress lines).
     Decomposition: ``slab_axis`` (None = the longest axis), ``rebalance_threshold`` (0.10).
+    Flow (physics ``flow``): ``gravity`` (body force, default 0), ``free_surface_shepard``
+    (0.95), ``max_retries`` (3, pressure solves retried with half the step), ``viscosity``
+    ("4.38", or "4.41" for the numerical density at free surfaces).
     """
 
     RUN_CONTROL = ("dx", "h_over_dx", "cfl", "end_time", "max_steps", "output_every",
                    "checkpoint_every", "checkpoint_wall", "checkpoint_keep", "progress_every",
-                   "slab_axis", "rebalance_threshold", "dt", "free_surface_shepard", "max_retries")
+                   "slab_axis", "rebalance_threshold", "dt", "free_surface_shepard", "max_retries", "viscosity")
 
     def __init__(self, name, *, physics, dx, end_time, h_over_dx=1.2, cfl=0.25, dim=3,
                  domain=None, periodic=(), max_steps=None, output_every=None, output_fields=None,
                  checkpoint_every=0, checkpoint_wall=0.0, checkpoint_keep=2, progress_every=5.0,
                  slab_axis=None, rebalance_threshold=0.10, dt=None, gravity=(0.0, 0.0, 0.0),
-                 free_surface_shepard=0.95, max_retries=3, description=""):
+                 free_surface_shepard=0.95, max_retries=3, viscosity="4.38", description=""):
         self.name = str(name)
         self.physics = list(physics)
         self.dx = dx
@@ -212,6 +215,7 @@ class Scene:
         self.gravity = tuple(float(g) for g in gravity)
         self.free_surface_shepard = free_surface_shepard
         self.max_retries = max_retries
+        self.viscosity = viscosity
         self.description = description
         self.blocks = []
         self.report = None  # report(run) -> dict(metrics=..., reference=..., errors=...)

@@ -8,7 +8,8 @@ Predictor-corrector step (Eqs. 4.58-4.61):
     u^{n+1} = u* - (1/rho) grad p* dt                    (4.35 / 4.36 by 4.37)     (4.60)
     r^{n+1} = r^n + (u^n + u^{n+1})/2 dt                                           (4.61)
 
-* Viscosity (4.38): f_eta,a = sum_b m_b (eta_a + eta_b)/(rho_a rho_b) F_ab u_ab, with the wall
+* Viscosity (4.38): f_eta,a = sum_b m_b (eta_a + eta_b)/(rho_a rho_b) F_ab u_ab (or, with the
+  scene setting ``viscosity="4.41"``, divided by S_a S_b at free-surface particles), with the wall
   particles' velocity replaced by Adami's extrapolation u~_w = 2 u_w - (1/S^l_a) sum_l V_l u_l W
   (4.70, 4.71), so walls are no-slip.
 * PPE rows, each multiplied by -1 so that the diagonal is positive:
@@ -102,8 +103,12 @@ def wall_velocity(x, vol, u, species, Sl, indptr, indices, h, dim, out):
 
 
 @njit(parallel=True)
-def viscous_accel(x, vol, rho, eta, u, uw, species, indptr, indices, h, dim, out):
-    """f_eta of Eq. 4.38 for liquid particles, wall neighbours at their velocity u~ (4.71)."""
+def viscous_accel(x, vol, rho, eta, u, uw, species, S, thr, numerical_density, indptr, indices,
+                  h, dim, out):
+    """f_eta of Eq. 4.38 for liquid particles, wall neighbours at their velocity u~ (4.71).
+
+    With ``numerical_density``, particles with S_a <= thr use Eq. 4.41 (rho = S rho_0, Eq. 4.40),
+    which damps the motion next to a free surface."""
     n = indptr.shape[0] - 1
     a = alpha(h, dim)
     for i in prange(n):
@@ -119,6 +124,8 @@ def viscous_accel(x, vol, rho, eta, u, uw, species, indptr, indices, h, dim, out
             d2 = x[i, 2] - x[j, 2]
             r = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
             c = vol[j] * (eta[i] + eta[j]) / rho[i] * f_ab(r, dw(r, h, a), h)
+            if numerical_density and S[i] <= thr:
+                c /= S[i] * S[j]                                                  # (4.41)
             if species[j] == 0:
                 out[i, 0] += c * (u[i, 0] - u[j, 0])
                 out[i, 1] += c * (u[i, 1] - u[j, 1])
@@ -281,6 +288,7 @@ class IncompressibleFlow(Term):
         super().__init__(scene)
         self.g = np.asarray(getattr(scene, "gravity", (0.0, 0.0, 0.0)), float)
         self.thr = float(getattr(scene, "free_surface_shepard", 0.95))
+        self.numerical_density = getattr(scene, "viscosity", "4.38") == "4.41"
         self.beta0 = lattice_beta(scene.h_over_dx, float(scene.dx), scene.dim)
         self.solver = None
         self.a_max = float(np.linalg.norm(self.g))
@@ -300,6 +308,9 @@ class IncompressibleFlow(Term):
         if not np.any(generated["species"] == LIQUID):
             raise InputError("blocks", "at least one liquid block for physics 'flow'",
                              "only solid and wall particles")
+        if getattr(scene, "viscosity", "4.38") not in ("4.38", "4.41"):
+            raise InputError("viscosity", "'4.38' (the default) or '4.41' (numerical density at "
+                             "the free surface)", repr(scene.viscosity))
         if not 0.0 < self.thr < 1.5:
             raise InputError("free_surface_shepard", "a Shepard threshold between 0 and 1.5",
                              self.thr)
@@ -363,13 +374,14 @@ class IncompressibleFlow(Term):
         h, dim = ctx.h, ctx.dim
         S, Sl = p.owned("shepard"), p.owned("shepard_l")
         shepard_split(p["x"], p["vol"], p["species"], nb.indptr, nb.indices, h, dim, S, Sl)
-        ctx.refresh(["shepard_l"])
+        ctx.refresh(["shepard_l", "shepard"] if self.numerical_density else ["shepard_l"])
         wall_velocity(p["x"], p["vol"], p["u"], p["species"], p["shepard_l"], nb.indptr,
                       nb.indices, h, dim, p["u_wall"][:n])
         ctx.refresh(["u_wall"])
         acc = np.empty((n, 3))
         viscous_accel(p["x"], p["vol"], p["rho"], p["eta"], p["u"], p["u_wall"], p["species"],
-                      nb.indptr, nb.indices, h, dim, acc)
+                      p["shepard"], self.thr, self.numerical_density, nb.indptr, nb.indices, h,
+                      dim, acc)
         u = p.owned("u")
         u[liquid] = p.owned("u0")[liquid] + dt * (acc[liquid] + self.g)             # (4.59)
         ctx.refresh(["u"])

@@ -79,3 +79,15 @@ def test_non_positive_viscosity_is_bad_input(tmp_path):
     assert res.returncode == 2 and "eta" in res.stderr, res.stderr
     res = _parsph("--out", tmp_path / "r", "--set", "rho=-1.0")
     assert res.returncode == 2 and "rho" in res.stderr, res.stderr
+
+
+def test_viscosity_form_441_is_selectable(tmp_path):
+    """Eq. 4.41 (numerical density at free-surface particles) as a scene setting: it changes the
+    free-surface motion, runs to completion, and an unknown form is bad input."""
+    a = run_case(HYDRO, MPI.COMM_SELF, out=str(tmp_path / "a"), sets=SMALL, max_steps=5)
+    b = run_case(HYDRO, MPI.COMM_SELF, out=str(tmp_path / "b"), sets=dict(SMALL, viscosity="4.41"),
+                 max_steps=5)
+    assert b["steps"] == 5 and b["terms"]["flow"]["retries"] == 0
+    assert a["metrics"]["max_speed"] != b["metrics"]["max_speed"]
+    res = _parsph("--out", tmp_path / "c", "--set", "dx=0.1", "--set", "viscosity=4.40")
+    assert res.returncode == 2 and "viscosity" in res.stderr
