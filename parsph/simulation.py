@@ -240,6 +240,7 @@ class Simulation:
         self.dt_first = None
         self.moves = any(t.moves_particles for t in self.terms)
         self.managed_layout = any(t.manages_layout for t in self.terms)
+        self.can_retry = any(t.can_retry for t in self.terms)
         self.solvers = []
         self._setup()
 
@@ -369,9 +370,9 @@ class Simulation:
         """One step; a term that raises RetryStep gets the step again with half the time step,
         up to ``scene.max_retries`` times, then the run stops with a checkpoint of the last good
         state."""
-        from .physics.flow import RetryStep
+        from .physics.base import RetryStep
 
-        if not self.managed_layout:
+        if not self.can_retry:
             self.advance(dt)
             return dt
         saved = {k: v.copy() for k, v in self.particles.owned_data().items()}

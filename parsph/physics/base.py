@@ -19,6 +19,11 @@ Physics code never imports mpi4py.
 import numpy as np
 
 
+class RetryStep(Exception):
+    """A term could not complete the step with this time step (a solver diverged); the
+    framework restores the state of the step's start and retries with half the step."""
+
+
 class Context:
     """What a term sees during a step: particles, the neighbour list, the numerics, and the
     framework services a multi-phase term needs (no MPI object among them):
@@ -56,6 +61,7 @@ class Term:
     output = ()
     moves_particles = False
     manages_layout = False   # a term that moves particles mid-step and calls update_layout
+    can_retry = False        # a term that may raise RetryStep (the step's start state is kept)
 
     def __init__(self, scene):
         self.scene = scene

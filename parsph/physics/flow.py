@@ -40,14 +40,10 @@ from ..kernels.operators import f_ab
 from ..kernels.wendland import alpha, dw, w
 from ..scene import SPECIES
 from ..solvers.krylov import SolveFailed
-from .base import Term
+from .base import RetryStep, Term
 
 LIQUID = SPECIES["liquid"]
 WALL_SHEPARD = 1e-3  # S^l above which a solid particle is a wall particle (Sec. 4.4.1)
-
-
-class RetryStep(Exception):
-    """The step could not be completed with this time step; the framework retries it smaller."""
 
 
 @njit(parallel=True)
@@ -281,6 +277,7 @@ class IncompressibleFlow(Term):
     output = ("u", "p", "shepard")
     moves_particles = True
     manages_layout = True
+    can_retry = True
 
     PPE_DEFAULTS = {"ksp_type": "bcgs", "pc_type": "hypre", "ksp_rtol": 1e-8, "ksp_max_it": 1000}
 
@@ -294,7 +291,7 @@ class IncompressibleFlow(Term):
         self.a_max = float(np.linalg.norm(self.g))
         self.last = {}
         self.stats = {"solves": 0, "iterations": 0, "iterations_max": 0, "assemble_s": 0.0,
-                      "solve_s": 0.0, "retries": 0}
+                      "solve_s": 0.0, "retries": 0, "closed_solves": 0}
 
     def initialise(self, particles, scene):
         blocks = particles.owned("block")
@@ -361,7 +358,6 @@ class IncompressibleFlow(Term):
         if self.solver is None:
             self.solver = ctx.linear_solver("ppe_", self.PPE_DEFAULTS)
         p = ctx.particles
-        n = p.n_own
         liquid = p.owned("species") == LIQUID
         p.owned("u0")[:] = p.owned("u")
         x = p.owned("x")
@@ -415,7 +411,7 @@ class IncompressibleFlow(Term):
             sol[block] -= low
         p.owned("p")[:] = sol
         self.last = info
-        self.closed = closed
+        self.stats["closed_solves"] += int(closed)
         st = self.stats
         st["solves"] += 1
         st["iterations"] += info["iterations"]
