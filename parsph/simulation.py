@@ -309,8 +309,9 @@ class Simulation:
         return self._neighbours()
 
     def _numbering(self, n_own):
+        """(offset, total) of a global numbering of ``n_own`` rows per rank (exclusive scan)."""
         offset = self.comm.exscan(int(n_own)) or 0
-        return offset, self.n_global if n_own == self.particles.n_own else self.reducer.isum(n_own)
+        return offset, self.reducer.isum(n_own)
 
     def _linear_solver(self, prefix, defaults):
         from .solvers.krylov import LinearSolver

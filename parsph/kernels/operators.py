@@ -27,12 +27,10 @@ gradient of a linear field is exact on any particle arrangement, free surfaces i
 Where the moment matrix is singular (fewer than four non-coplanar neighbours) L is the
 identity.
 """
-import math
-
 import numpy as np
 
 from ..jit import njit, prange
-from .wendland import alpha, w, dw
+from .wendland import alpha, dw, separation, w
 
 
 @njit
@@ -51,10 +49,8 @@ def shepard(x, vol, indptr, indices, h, dim):
         s = vol[i] * w0
         for p in range(indptr[i], indptr[i + 1]):
             j = indices[p]
-            dx = x[i, 0] - x[j, 0]
-            dy = x[i, 1] - x[j, 1]
-            dz = x[i, 2] - x[j, 2]
-            s += vol[j] * w(math.sqrt(dx * dx + dy * dy + dz * dz), h, a)
+            r = separation(x, i, j)[3]
+            s += vol[j] * w(r, h, a)
         out[i] = s
     return out
 
@@ -70,10 +66,8 @@ def shepard_interpolate(x, vol, phi, indptr, indices, h, dim):
         acc = vol[i] * w0 * phi[i]
         for p in range(indptr[i], indptr[i + 1]):
             j = indices[p]
-            dx = x[i, 0] - x[j, 0]
-            dy = x[i, 1] - x[j, 1]
-            dz = x[i, 2] - x[j, 2]
-            wij = vol[j] * w(math.sqrt(dx * dx + dy * dy + dz * dz), h, a)
+            r = separation(x, i, j)[3]
+            wij = vol[j] * w(r, h, a)
             s += wij
             acc += wij * phi[j]
         out[i] = acc / s
@@ -119,10 +113,7 @@ def correction_matrix(x, vol, indptr, indices, h, dim):
         m = np.zeros((3, 3))
         for p in range(indptr[i], indptr[i + 1]):
             j = indices[p]
-            d0 = x[i, 0] - x[j, 0]
-            d1 = x[i, 1] - x[j, 1]
-            d2 = x[i, 2] - x[j, 2]
-            r = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+            d0, d1, d2, r = separation(x, i, j)
             if r == 0.0:
                 continue
             g = vol[j] * dw(r, h, a) / r  # grad W_ab = (x_a - x_b) * dW/dr / r
@@ -158,10 +149,7 @@ def gradient(x, vol, phi, indptr, indices, h, dim, L):
         g2 = 0.0
         for p in range(indptr[i], indptr[i + 1]):
             j = indices[p]
-            d0 = x[i, 0] - x[j, 0]
-            d1 = x[i, 1] - x[j, 1]
-            d2 = x[i, 2] - x[j, 2]
-            r = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+            d0, d1, d2, r = separation(x, i, j)
             if r == 0.0:
                 continue
             c = vol[j] * (phi[j] - phi[i]) * dw(r, h, a) / r
@@ -191,18 +179,12 @@ def diffusion(x, vol, rho, kappa, phi, indptr, indices, h, dim, mode, active, ou
         if active[i] == 0:
             out[i] = 0.0
             continue
-        xi0 = x[i, 0]
-        xi1 = x[i, 1]
-        xi2 = x[i, 2]
         ki = kappa[i]
         pi = phi[i]
         acc = 0.0
         for p in range(indptr[i], indptr[i + 1]):
             j = indices[p]
-            d0 = xi0 - x[j, 0]
-            d1 = xi1 - x[j, 1]
-            d2 = xi2 - x[j, 2]
-            r = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+            r = separation(x, i, j)[3]
             kj = kappa[j]
             if mode == 0:    # Eq. 4.16
                 coef = ki + kj

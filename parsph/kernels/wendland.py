@@ -44,3 +44,12 @@ def dw(r, h, a):
         return 0.0
     t = 1.0 - 0.5 * q
     return -5.0 * a / h * q * t * t * t
+
+
+@njit(inline="always")
+def separation(x, i, j):
+    """(r_a - r_b) components and |r_a - r_b| for particles ``i`` and ``j`` of ``x`` (Eq. 4.20)."""
+    d0 = x[i, 0] - x[j, 0]
+    d1 = x[i, 1] - x[j, 1]
+    d2 = x[i, 2] - x[j, 2]
+    return d0, d1, d2, math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)

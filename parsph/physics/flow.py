@@ -37,7 +37,7 @@ import numpy as np
 from ..errors import InputError, SimulationError
 from ..jit import njit, prange
 from ..kernels.operators import f_ab
-from ..kernels.wendland import alpha, dw, w
+from ..kernels.wendland import alpha, dw, separation, w
 from ..scene import SPECIES
 from ..solvers.krylov import SolveFailed
 from .base import RetryStep, Term
@@ -57,10 +57,8 @@ def shepard_split(x, vol, species, indptr, indices, h, dim, S, Sl):
         sl = vol[i] * w0 if species[i] == 0 else 0.0
         for p in range(indptr[i], indptr[i + 1]):
             j = indices[p]
-            d0 = x[i, 0] - x[j, 0]
-            d1 = x[i, 1] - x[j, 1]
-            d2 = x[i, 2] - x[j, 2]
-            wij = vol[j] * w(math.sqrt(d0 * d0 + d1 * d1 + d2 * d2), h, a)
+            d0, d1, d2, r = separation(x, i, j)
+            wij = vol[j] * w(r, h, a)
             s += wij
             if species[j] == 0:
                 sl += wij
@@ -86,10 +84,8 @@ def wall_velocity(x, vol, u, species, Sl, indptr, indices, h, dim, out):
             j = indices[p]
             if species[j] != 0:
                 continue
-            d0 = x[i, 0] - x[j, 0]
-            d1 = x[i, 1] - x[j, 1]
-            d2 = x[i, 2] - x[j, 2]
-            wij = vol[j] * w(math.sqrt(d0 * d0 + d1 * d1 + d2 * d2), h, a)
+            d0, d1, d2, r = separation(x, i, j)
+            wij = vol[j] * w(r, h, a)
             s0 += wij * u[j, 0]
             s1 += wij * u[j, 1]
             s2 += wij * u[j, 2]
@@ -115,10 +111,7 @@ def viscous_accel(x, vol, rho, eta, u, uw, species, S, thr, numerical_density, i
             continue
         for p in range(indptr[i], indptr[i + 1]):
             j = indices[p]
-            d0 = x[i, 0] - x[j, 0]
-            d1 = x[i, 1] - x[j, 1]
-            d2 = x[i, 2] - x[j, 2]
-            r = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+            d0, d1, d2, r = separation(x, i, j)
             c = vol[j] * (eta[i] + eta[j]) / rho[i] * f_ab(r, dw(r, h, a), h)
             if numerical_density and S[i] <= thr:
                 c /= S[i] * S[j]                                                  # (4.41)
@@ -171,10 +164,7 @@ def ppe_assemble(x, vol, rho, u, p_ext, species, S, Sl, pidx, indptr, indices, h
             j = indices[q]
             if kd == 2 and species[j] != 0:
                 continue
-            d0 = x[i, 0] - x[j, 0]
-            d1 = x[i, 1] - x[j, 1]
-            d2 = x[i, 2] - x[j, 2]
-            r = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+            d0, d1, d2, r = separation(x, i, j)
             dwr = dw(r, h, a)
             c = vol[j] * 4.0 / (rho[i] + rho[j]) * f_ab(r, dwr, h)
             csum += c
@@ -234,10 +224,7 @@ def pressure_accel(x, vol, rho, p, p_ext, species, S, thr, indptr, indices, h, d
         pa = p[i] / (rho[i] * rho[i])
         for q in range(indptr[i], indptr[i + 1]):
             j = indices[q]
-            d0 = x[i, 0] - x[j, 0]
-            d1 = x[i, 1] - x[j, 1]
-            d2 = x[i, 2] - x[j, 2]
-            r = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+            d0, d1, d2, r = separation(x, i, j)
             if r == 0.0:
                 continue
             mb = rho[j] * vol[j]
