@@ -24,6 +24,7 @@ from .errors import InputError
 
 PROPERTY_UNITS = {
     "rho": "kg/m^3", "cp": "J/(kg K)", "k": "W/(m K)", "eta": "Pa s", "sigma": "N/m",
+    "sigma_T": "N/(m K)",
 }
 
 
@@ -114,6 +115,8 @@ class Constant(Material):
                              sorted(unknown))
         self.liquid.update(extra)
 
+    SIGNED = ("sigma_T",)   # properties that may be zero or negative (dsigma/dT)
+
     @staticmethod
     def _checked(props, name):
         out = {}
@@ -122,6 +125,9 @@ class Constant(Material):
                 v = float(val)
             except (TypeError, ValueError):
                 v = float("nan")
+            if key in Constant.SIGNED and np.isfinite(v):
+                out[key] = v
+                continue
             if not np.isfinite(v) or v <= 0:
                 raise InputError(f"material '{name}'.{key}", "a finite positive number", val)
             out[key] = v
@@ -275,9 +281,12 @@ def titanium_k(T):
     return np.where(T <= TI_T_MELT, solid, titanium_k_liquid(T))
 
 
+TI_SIGMA_T = -2.38e-4   # dsigma/dT of Eq. 3.15 [N/(m K)] (printed "K^-1": the unit lost N/m)
+
+
 def titanium_sigma(T):
     """Surface tension [N/m], Eq. 3.15: 1.64 - 2.38e-4 (T - T_m)."""
-    return 1.64 - 2.38e-4 * (np.asarray(T, float) - TI_T_MELT)
+    return 1.64 + TI_SIGMA_T * (np.asarray(T, float) - TI_T_MELT)
 
 
 class Titanium(Material):
@@ -292,7 +301,7 @@ class Titanium(Material):
     lower end of Table 3.1) to 5000 K (the upper end of the resistivity law 3.12)."""
 
     name = "titanium"
-    properties = ("rho", "cp", "k", "eta", "sigma", "emissivity")
+    properties = ("rho", "cp", "k", "eta", "sigma", "sigma_T", "emissivity")
     transitions = ((TI_T_CRYST, TI_H_CRYST), (TI_T_MELT, TI_H_MELT))
     T_melt = TI_T_MELT
     T_boil = TI_T_BOIL
@@ -303,6 +312,7 @@ class Titanium(Material):
 
     def __init__(self, rho=4318.0, eta=3.3e-3, emissivity=0.5):
         self.consts = Constant._checked(dict(rho=rho, eta=eta, emissivity=emissivity), self.name)
+        self.consts["sigma_T"] = TI_SIGMA_T   # dsigma/dT of Eq. 3.15 [N/(m K)]
 
     @staticmethod
     def density(T):

@@ -204,6 +204,14 @@ class Scene:
     ``laser_optics`` ("clean", "aged", "absorber" or a complex index), ``ray_seed`` (0),
     ``ray_radius`` (r_ray,0; None = 2 w0), ``laser_shepard`` (0.95), ``laser_mesh_radius``
     (None: mesh the whole surface; a distance: only within it of a beam axis).
+    Surface tension (physics ``young_laplace``, ``csf``, ``wetting``, ``marangoni``,
+    docs/surface_tension.md): ``normal_threshold`` (epsilon_n of Eqs. 6.5/6.29 in units of 1/h,
+    0.1), ``contact_angle`` (Theta_inf in degrees, for ``wetting``), ``contact_angle_solid``
+    (Theta_inf^s of Eq. 6.43 in degrees; None = Theta_inf).
+    Time series: ``monitor`` (None, or a function ``(run) -> {name: number}`` evaluated on every
+    rank after a step, as a case's ``report``; its rows go to ``<out>/monitor.csv`` and to
+    ``run.monitor`` in the report) every ``monitor_every`` seconds of simulated time (0: every
+    step).
     """
 
     RUN_CONTROL = ("dx", "h_over_dx", "cfl", "end_time", "max_steps", "output_every",
@@ -212,7 +220,8 @@ class Scene:
                    "wall_pressure", "wall_relaxation", "shifting", "heat_scheme", "mushy_dT",
                    "dT_control", "latent_smoothing", "interface_shepard", "surface_flux", "ambient_T",
                    "ambient_pressure", "ray_density", "laser_mesh_every", "laser_alpha",
-                   "laser_optics", "ray_seed", "ray_radius", "laser_shepard", "laser_mesh_radius")
+                   "laser_optics", "ray_seed", "ray_radius", "laser_shepard", "laser_mesh_radius",
+                   "normal_threshold", "contact_angle", "contact_angle_solid", "monitor_every")
 
     def __init__(self, name, *, physics, dx, end_time, h_over_dx=1.2, cfl=0.25, dim=3,
                  domain=None, periodic=(), max_steps=None, output_every=None, output_fields=None,
@@ -224,7 +233,9 @@ class Scene:
                  interface_shepard=0.95, surface_flux=None, ambient_T=300.0,
                  ambient_pressure=101325.0, lasers=(), ray_density=100.0, laser_mesh_every=5,
                  laser_alpha=1.35, laser_mesh_select=None, laser_optics="clean", ray_seed=0,
-                 ray_radius=None, laser_shepard=0.95, laser_mesh_radius=None, description=""):
+                 ray_radius=None, laser_shepard=0.95, laser_mesh_radius=None,
+                 normal_threshold=0.1, contact_angle=None, contact_angle_solid=None,
+                 monitor=None, monitor_every=0.0, description=""):
         self.name = str(name)
         self.physics = list(physics)
         self.dx = dx
@@ -269,6 +280,11 @@ class Scene:
         self.ray_radius = ray_radius
         self.laser_shepard = laser_shepard
         self.laser_mesh_radius = laser_mesh_radius
+        self.normal_threshold = normal_threshold
+        self.contact_angle = contact_angle
+        self.contact_angle_solid = contact_angle_solid
+        self.monitor = monitor
+        self.monitor_every = monitor_every
         self.description = description
         self.blocks = []
         self.report = None  # report(run) -> dict(metrics=..., reference=..., errors=...)

@@ -221,6 +221,12 @@ class RunView:
     def count(self, species=None):
         return self._sim.reducer.isum(len(self.field("gid", species)))
 
+    @property
+    def monitor(self):
+        """The rows of the scene's ``monitor`` so far (dicts with ``step``, ``time`` and its
+        names), the same on every rank."""
+        return list(self._sim.monitor_rows)
+
     def term_report(self, name):
         """The figures a declared physics reports (its ``report()``, as in summary.json)."""
         for t in self._sim.terms:
@@ -257,6 +263,8 @@ class Simulation:
         self.can_retry = any(t.can_retry for t in self.terms)
         self.solvers = []
         self.step_tables = {}
+        self.monitor_rows = []
+        self.next_monitor = 0.0
         self._setup()
 
     # ------------------------------------------------------------------ set-up
@@ -483,6 +491,9 @@ class Simulation:
             log.info(f"restart from {self.restarted_from} at step {self.step}, t = {self.t:.6g}")
         if self.restarted_from is None:
             self.write_output()
+            self._monitor(force=True)
+        else:
+            self._reload_monitor()
         last_progress = time.perf_counter()
         last_ckpt_wall = time.perf_counter()
         steps_this_run = 0
@@ -510,6 +521,7 @@ class Simulation:
                 self.dt = self.advance_with_retry(self.time_step())
                 steps_this_run += 1
                 self._record_step()
+                self._monitor()
                 if self.t >= self.next_output * (1 - 1e-12):
                     self.write_output()
                 if s.checkpoint_every and self.step % s.checkpoint_every == 0:
@@ -534,6 +546,44 @@ class Simulation:
             log.info(self._progress(wall, steps_this_run, t_start, end_time))
         summary = self.summary(wall, steps_this_run, status, steal)
         return summary
+
+    def _monitor(self, force=False):
+        """Evaluate the scene's ``monitor`` (every rank: it may reduce) when it is due."""
+        s = self.scene
+        if s.monitor is None or (not force and self.t < self.next_monitor * (1 - 1e-12)):
+            return
+        with self.timers("monitor"):
+            row = {"step": self.step, "time": self.t}
+            row.update({k: float(v) for k, v in (s.monitor(RunView(self)) or {}).items()})
+            self.monitor_rows.append(row)
+            if s.monitor_every:
+                while self.next_monitor <= self.t * (1 + 1e-12):
+                    self.next_monitor += s.monitor_every
+            if self.rank == 0:
+                if "monitor" not in self.step_tables:
+                    self.step_tables["monitor"] = StepTable(
+                        self.out_dir, "monitor", self.step - 1 if self.restarted_from else None)
+                rec = {k: v for k, v in row.items() if k not in ("step", "time")}
+                self.step_tables["monitor"].append(self.step, self.t, self.dt, rec)
+
+    def _reload_monitor(self):
+        """After a restart: the monitor rows up to the checkpoint's step, from monitor_steps.csv."""
+        import csv
+
+        path = os.path.join(self.out_dir, "monitor_steps.csv")
+        if self.scene.monitor is None or not os.path.exists(path):
+            return
+        with open(path, newline="") as f:
+            rows = list(csv.DictReader(f))
+        for r in rows:
+            if int(r["step"]) <= self.step:
+                row = {"step": int(r["step"]), "time": float(r["time"])}
+                row.update({k: float(v) for k, v in r.items() if k not in ("step", "time", "dt")})
+                self.monitor_rows.append(row)
+        if self.monitor_rows and self.scene.monitor_every:
+            t_last = self.monitor_rows[-1]["time"]
+            while self.next_monitor <= t_last * (1 + 1e-12):
+                self.next_monitor += self.scene.monitor_every
 
     def _record_step(self):
         if self.rank != 0:

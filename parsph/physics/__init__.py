@@ -5,9 +5,10 @@ from .flow import IncompressibleFlow
 from .heat import HeatConduction
 from .laser import LaserHeating
 from .surface_losses import EvaporationLoss, SurfaceRadiation
+from .surface_tension import CSF, YoungLaplace
 
 REGISTRY = {cls.name: cls for cls in (HeatConduction, IncompressibleFlow, SurfaceRadiation,
-                                      EvaporationLoss, LaserHeating)}
+                                      EvaporationLoss, LaserHeating, YoungLaplace, CSF)}
 
 
 def build_terms(scene):

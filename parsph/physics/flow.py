@@ -36,6 +36,14 @@ Predictor-corrector step (Eqs. 4.58-4.61):
 The external pressure ``p_ext`` is a per-particle field: the hook through which later physics
 (surface tension's Young-Laplace pressure, recoil pressure) set p_o.  It is zero unless a term
 writes it.  Solid and wall particles do not move.
+
+Interface physics (surface tension, wetting, Marangoni: :mod:`parsph.physics.surface_tension`)
+register with :meth:`IncompressibleFlow.add_interface_term`.  Each step, at r* and after the
+viscous acceleration, the flow zeroes ``p_ext`` and calls every registered term's
+``interface(ctx, nb, S, Sl, acc, shared)``: a term adds its accelerations to ``acc`` (the
+f_sigma of Eq. 4.59) and/or writes p_o into ``p_ext`` (Eq. 6.16); ``shared`` is a dict the
+terms of one step share (the interface normals are computed once).  Without such a term
+nothing of this is done.
 """
 import math
 
@@ -359,11 +367,17 @@ class IncompressibleFlow(Term):
         self.wall_relaxation = float(getattr(scene, "wall_relaxation", 0.5))
         self.shifting = float(getattr(scene, "shifting", 0.0))
         self.solver = None
+        self.interface_terms = []
         self.a_max = float(np.linalg.norm(self.g))
         self.last = {}
         self.last_closed = False
         self.stats = {"solves": 0, "iterations": 0, "iterations_max": 0, "assemble_s": 0.0,
                       "solve_s": 0.0, "retries": 0, "closed_solves": 0}
+
+    def add_interface_term(self, term):
+        """Register a term whose ``interface(ctx, nb, S, Sl, acc, shared)`` adds surface
+        accelerations to ``acc`` and/or writes ``p_ext`` at r* in every step (module docstring)."""
+        self.interface_terms.append(term)
 
     def initialise(self, particles, scene):
         blocks = particles.owned("block")
@@ -464,6 +478,11 @@ class IncompressibleFlow(Term):
         viscous_accel(p["x"], p["vol"], p["rho"], p["eta"], p["u"], p["u_wall"], p["species"],
                       p["shepard"], self.thr, self.numerical_density, nb.indptr, nb.indices, h,
                       dim, acc)
+        if self.interface_terms:
+            p.owned("p_ext")[:] = 0.0
+            shared = {}
+            for term in self.interface_terms:
+                term.interface(ctx, nb, S, Sl, acc, shared)
         u = p.owned("u")
         u[liquid] = p.owned("u0")[liquid] + dt * (acc[liquid] + self.g)             # (4.59)
         ctx.refresh(["u"])

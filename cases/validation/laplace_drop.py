@@ -1,0 +1,107 @@
+"""Laplace pressure jump of a drop at rest (thesis Secs. 6.1.2.1 and 6.2.3.1).
+
+Physics: flow with ``young_laplace`` (the Young-Laplace boundary pressure, Eqs. 6.1-6.16) or
+``csf`` (the free-surface continuum surface force, 6.24-6.29, 6.51): choose with ``--set
+method=young_laplace`` or ``--set method=csf``.
+Scene: a sphere of radius r0 = 1 mm cut from the lattice of spacing dx = r0 / ``resolution``,
+no gravity, no walls; sigma = 0.01 N/m, rho = 1000 kg/m^3.  The thesis's parameters per method:
+YL: eta = 0.01 Pa s, h = 2.5 dx, viscosity 4.41, epsilon_n = 0.15/h at r0/dx <= 13.3 and 0.1/h
+above; CSF: eta = 0.05 Pa s, h = 2 dx, epsilon_n = 0.3/h.
+Reference: Delta p = 2 sigma / r0 = 20 Pa (Eq. 6.2).
+Reports: the mean pressure of the particles within r0/2 of the drop's centre of mass, averaged
+over the monitor samples of the last fifth of the run (the thesis averages 0.8-1.0 s) and its
+relative error; how flat the pressure is (the mean pressure of the shell 0.5-0.8 r0 against the
+core, and the standard deviation over r < 0.8 r0, both relative to 20 Pa); the largest speed
+and how far the centre of mass moved.
+Thesis: YL 13.6 % (r0/dx = 10) -> 2.5 % (40); CSF 18.0 % (10) -> 1.0 % (40).
+
+    python -m parsph cases/validation/laplace_drop.py --set method=csf --set resolution=15
+"""
+import math
+
+import numpy as np
+
+from parsph import Scene, Sphere, materials
+
+PARAMETERS = dict(
+    method="young_laplace",      # or "csf"
+    resolution=10.0,             # r0 / dx
+    r0=1e-3, sigma=0.01, rho=1000.0,
+    eta=None,                    # None: 0.01 Pa s (YL) or 0.05 Pa s (CSF), as the thesis
+    h_over_dx=None,              # None: 2.5 (YL) or 2.0 (CSF)
+    normal_threshold=None,       # epsilon_n h; None: as the thesis per method and resolution
+    end_time=0.1,                # the pressure of an incompressible drop at rest is set at once;
+    cfl=0.25,                    # the thesis ran 1 s (its figures average 0.8-1.0 s)
+    samples=20,                  # monitor samples over the run
+)
+
+STUDY = {"resolution": [10.0, 15.0]}
+
+
+def settings(p):
+    yl = p.method == "young_laplace"
+    eta = p.eta if p.eta is not None else (0.01 if yl else 0.05)
+    hdx = p.h_over_dx if p.h_over_dx is not None else (2.5 if yl else 2.0)
+    if p.normal_threshold is not None:
+        eps = p.normal_threshold
+    elif yl:
+        eps = 0.15 if p.resolution <= 13.3 + 1e-9 else 0.1
+    else:
+        eps = 0.3
+    return eta, hdx, eps
+
+
+def build(p):
+    if p.method not in ("young_laplace", "csf"):
+        from parsph.errors import InputError
+        raise InputError("method", "'young_laplace' or 'csf'", repr(p.method))
+    eta, hdx, eps = settings(p)
+    dx = p.r0 / p.resolution
+    liquid = materials.Constant("liquid", rho=p.rho, eta=eta, sigma=p.sigma)
+    R = p.r0 + 2 * hdx * dx
+    scene = Scene(f"laplace_drop_{p.method}", physics=["flow", p.method], dx=dx, h_over_dx=hdx,
+                  cfl=p.cfl, end_time=p.end_time, output_every=p.end_time / 4,
+                  viscosity="4.41" if p.method == "young_laplace" else "4.38",
+                  normal_threshold=eps, domain=((-R, -R, -R), (R, R, R)),
+                  monitor_every=p.end_time / p.samples)
+    scene.add("drop", Sphere((0, 0, 0), p.r0), species="liquid", material=liquid)
+    dp_exact = 2.0 * p.sigma / p.r0                                               # (6.2)
+
+    def zones(run):
+        x = run.x("liquid")
+        n = run.count("liquid")
+        c = np.array([run.sum(np.sum(x[:, k])) for k in range(3)]) / n
+        r = np.linalg.norm(x - c, axis=1) / p.r0
+        return run.field("p", "liquid"), r, c
+
+    def mean(run, v, sel):
+        return run.sum(np.sum(v[sel])) / max(run.sum(np.sum(sel)), 1)
+
+    def monitor(run):
+        pr, r, c = zones(run)
+        return {"p_core": mean(run, pr, r < 0.5), "p_shell": mean(run, pr, (r >= 0.5) & (r < 0.8))}
+
+    def report(run):
+        pr, r, c = zones(run)
+        rows = run.monitor
+        late = [row for row in rows if row["time"] >= 0.8 * p.end_time - 1e-15] or rows[-1:]
+        p_core = float(np.mean([row["p_core"] for row in late]))
+        p_shell = float(np.mean([row["p_shell"] for row in late]))
+        inner = r < 0.8
+        m = mean(run, pr, inner)
+        std = math.sqrt(max(mean(run, (pr - m) ** 2, inner), 0.0))
+        u = run.field("u", "liquid")
+        speed = run.max(np.max(np.linalg.norm(u, axis=1)) if len(u) else 0.0)
+        err = abs(p_core - dp_exact) / dp_exact
+        return {"metrics": {"p_core_Pa": p_core, "p_shell_Pa": p_shell,
+                            "shell_minus_core_rel": (p_shell - p_core) / dp_exact,
+                            "p_std_inner_rel": std / dp_exact, "max_speed": speed,
+                            "centre_shift_over_dx": float(np.linalg.norm(c)) / dx,
+                            "samples_averaged": len(late), "h_over_dx": hdx,
+                            "normal_threshold": eps, "eta": eta},
+                "reference": "Young-Laplace jump 2 sigma / r0 = %.4g Pa (Eq. 6.2)" % dp_exact,
+                "errors": {"laplace_pressure": err}}
+
+    scene.monitor = monitor
+    scene.report = report
+    return scene

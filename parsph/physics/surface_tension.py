@@ -1,0 +1,372 @@
+"""Surface tension, wetting and Marangoni forces at free surfaces (thesis Chapter 6).
+
+Each model is a physics a scene declares on its own; all of them need ``flow`` and hand it
+their work through :meth:`~parsph.physics.flow.IncompressibleFlow.add_interface_term`: at r*,
+after the viscous acceleration of Eq. 4.59, a term adds accelerations to f_sigma or writes the
+external pressure p_o of free-surface particles (Eq. 6.16).  The gas is not represented by
+particles.
+
+* ``young_laplace`` (Sec. 6.1): liquid normals n^lg,1 = -sum_{b in l} V_b grad W_ab (6.4),
+  smoothed with 1/S^l (6.5), discarded below ``normal_threshold`` epsilon_n (in units of 1/h,
+  default 0.1) and normalised (6.6); the curvature tensor K = sum_{b in l} V_b (n_a - n_b) (x)
+  L^l grad W_ab (6.7-6.9) is projected onto the tangent plane spanned by t1, t2 (6.10-6.14) and
+  the mean curvature is half the sum of its eigenvalues, i.e. half the trace of the projected
+  2x2 tensor (with the sign that makes a sphere of radius R have +1/R: K as printed is -grad n).
+  The Laplace pressure sigma kappa (1 + 1/S^l) (6.15) becomes p_o = p_amb + Delta p' (6.16) of
+  every liquid particle with S_a <= ``free_surface_shepard``.  No force is applied.
+* ``csf`` (Sec. 6.2): the curvature is the divergence of the unit normals with the liquid-only
+  corrected gradient, kappa = -1/2 sum_{b in l} V_b (n_a - n_b) . L^l grad W_ab (6.51), and the
+  force f = -(1 + 1/S^n) (sigma/rho) kappa n^ |n~| (6.28, 6.29) acts on liquid particles with a
+  kept normal.  The printed 6.24-6.28 give +; with n^ pointing out of the liquid and kappa > 0
+  on a convex surface that force would point outwards (a drop's inside pressure would be
+  negative), so the sign here is the one that pulls a convex surface in.  |n~| is the smoothed
+  normal's length (zero where discarded), the delta function of Eq. 6.26.
+* ``wetting`` (Sec. 6.2.1, with ``csf``): contact angles ``contact_angle`` Theta_inf and, for
+  Theta_inf <= 90 degrees, ``contact_angle_solid`` Theta_inf^s (Table 6.1; both in degrees).
+  See :class:`Wetting`.
+* ``marangoni`` (Sec. 6.2.2, with ``heat``): f = sigma_T/(rho dx) (grad T - (grad T . n^) n^)
+  (6.54-6.56) on the interfacial layer, off where S^s_a > 0.5.  See :class:`Marangoni`.
+
+The surface-tension limit of Eq. 4.66, sqrt(h^3 rho / (2 pi sigma)), joins the CFL of every
+term that uses sigma.
+"""
+import math
+
+import numpy as np
+
+from ..errors import InputError
+from ..jit import njit, prange
+from ..kernels.operators import _inv3
+from ..kernels.wendland import alpha, dw, separation, w
+from ..scene import SPECIES
+from .base import Term
+
+LIQUID = SPECIES["liquid"]
+
+# which neighbours a normal sums over
+NEIGHBOURS_LIQUID = 0   # Eq. 6.4 (b in Omega^l)
+NEIGHBOURS_ALL = 1      # Eq. 6.31 (all b)
+NEIGHBOURS_SOLID = 2    # Eq. 6.33 (b in Omega^s)
+
+
+@njit(inline="always")
+def _counts(mode, species_j):
+    if mode == NEIGHBOURS_LIQUID:
+        return species_j == 0
+    if mode == NEIGHBOURS_SOLID:
+        return species_j != 0
+    return True
+
+
+@njit(parallel=True)
+def raw_normals(x, vol, species, mode, liquid_only, indptr, indices, h, dim, out):
+    """n_a = -sum_b V_b grad W_ab over the neighbours ``mode`` selects (Eqs. 6.4, 6.31, 6.33);
+    with ``liquid_only`` only liquid rows are computed (the others are zero)."""
+    n = indptr.shape[0] - 1
+    a = alpha(h, dim)
+    for i in prange(n):
+        g0 = 0.0
+        g1 = 0.0
+        g2 = 0.0
+        if not liquid_only or species[i] == 0:
+            for q in range(indptr[i], indptr[i + 1]):
+                j = indices[q]
+                if not _counts(mode, species[j]):
+                    continue
+                d0, d1, d2, r = separation(x, i, j)
+                if r == 0.0:
+                    continue
+                c = -vol[j] * dw(r, h, a) / r
+                g0 += c * d0
+                g1 += c * d1
+                g2 += c * d2
+        out[i, 0] = g0
+        out[i, 1] = g1
+        out[i, 2] = g2
+
+
+@njit(parallel=True)
+def smooth_normals(x, vol, species, nraw, mode, eps, indptr, indices, h, dim, nhat, nmag):
+    """n~_a = (1/S_a) sum_b V_b n_b W_ab over the neighbours ``mode`` selects, self included,
+    with S_a the Shepard sum over the same set (Eqs. 6.5, 6.32, 6.34); for liquid rows.
+    ``nmag`` = |n~_a| where it exceeds ``eps`` (else 0, the normal is discarded) and ``nhat`` the
+    unit normal there (Eq. 6.6; zero where discarded)."""
+    n = indptr.shape[0] - 1
+    a = alpha(h, dim)
+    w0 = w(0.0, h, a)
+    for i in prange(n):
+        nhat[i, 0] = 0.0
+        nhat[i, 1] = 0.0
+        nhat[i, 2] = 0.0
+        nmag[i] = 0.0
+        if species[i] != 0:
+            continue
+        s = 0.0
+        g0 = 0.0
+        g1 = 0.0
+        g2 = 0.0
+        if _counts(mode, species[i]):
+            s = vol[i] * w0
+            g0 = s * nraw[i, 0]
+            g1 = s * nraw[i, 1]
+            g2 = s * nraw[i, 2]
+        for q in range(indptr[i], indptr[i + 1]):
+            j = indices[q]
+            if not _counts(mode, species[j]):
+                continue
+            d0, d1, d2, r = separation(x, i, j)
+            c = vol[j] * w(r, h, a)
+            s += c
+            g0 += c * nraw[j, 0]
+            g1 += c * nraw[j, 1]
+            g2 += c * nraw[j, 2]
+        if s <= 0.0:
+            continue
+        g0 /= s
+        g1 /= s
+        g2 /= s
+        m = math.sqrt(g0 * g0 + g1 * g1 + g2 * g2)
+        if m > eps:
+            nmag[i] = m
+            nhat[i, 0] = g0 / m
+            nhat[i, 1] = g1 / m
+            nhat[i, 2] = g2 / m
+
+
+@njit(inline="always")
+def _tangent_trace(n0, n1, n2, K):
+    """t1.K t1 + t2.K t2 with t1, t2 of Eqs. 6.10-6.12: the trace of K' = T^T K T (6.13, 6.14)
+    without its normal row and column, i.e. the sum of the principal curvatures' eigenvalues."""
+    # t1 = n x (0, 1, 0) = (-n2, 0, n0), or n x (1, 0, 0) = (0, n2, -n1)
+    t0, t1_, t2 = -n2, 0.0, n0
+    if math.sqrt(t0 * t0 + t2 * t2) <= 0.01:
+        t0, t1_, t2 = 0.0, n2, -n1
+    m = math.sqrt(t0 * t0 + t1_ * t1_ + t2 * t2)
+    t0 /= m
+    t1_ /= m
+    t2 /= m
+    # t2 = n x t1
+    s0 = n1 * t2 - n2 * t1_
+    s1 = n2 * t0 - n0 * t2
+    s2 = n0 * t1_ - n1 * t0
+    m = math.sqrt(s0 * s0 + s1 * s1 + s2 * s2)
+    s0 /= m
+    s1 /= m
+    s2 /= m
+    tr = 0.0
+    for (u0, u1, u2) in ((t0, t1_, t2), (s0, s1, s2)):
+        tr += (u0 * (K[0, 0] * u0 + K[0, 1] * u1 + K[0, 2] * u2)
+               + u1 * (K[1, 0] * u0 + K[1, 1] * u1 + K[1, 2] * u2)
+               + u2 * (K[2, 0] * u0 + K[2, 1] * u1 + K[2, 2] * u2))
+    return tr
+
+
+@njit(parallel=True)
+def liquid_curvature(x, vol, species, nhat, nmag, tangent, indptr, indices, h, dim, kappa, Sn):
+    """Mean curvature of liquid particles with a kept normal, from liquid neighbours only.
+
+    K = sum_{b in l} V_b (n^_a - n^_b) (x) L^l grad W_ab (6.7, 6.8) with L^l of Eq. 6.9; with
+    ``tangent`` kappa = -1/2 (t1.K t1 + t2.K t2) (6.10-6.14, Young-Laplace), else the
+    divergence kappa = -1/2 tr K (6.51, CSF).  A sphere of radius R gives +1/R.  ``Sn`` is
+    S^n_a, the Shepard sum over particles with a kept normal (6.29), self included."""
+    n = indptr.shape[0] - 1
+    a = alpha(h, dim)
+    w0 = w(0.0, h, a)
+    for i in prange(n):
+        kappa[i] = 0.0
+        Sn[i] = 0.0
+        if species[i] != 0 or nmag[i] == 0.0:
+            continue
+        M = np.zeros((3, 3))
+        G = np.zeros((3, 3))
+        sn = vol[i] * w0
+        for q in range(indptr[i], indptr[i + 1]):
+            j = indices[q]
+            if species[j] != 0:
+                continue
+            d0, d1, d2, r = separation(x, i, j)
+            if nmag[j] > 0.0:
+                sn += vol[j] * w(r, h, a)
+            if r == 0.0:
+                continue
+            c = vol[j] * dw(r, h, a) / r
+            g = (c * d0, c * d1, c * d2)              # V_b grad W_ab
+            e = (nhat[i, 0] - nhat[j, 0], nhat[i, 1] - nhat[j, 1], nhat[i, 2] - nhat[j, 2])
+            d = (d0, d1, d2)
+            use = tangent or nmag[j] > 0.0
+            for r_ in range(3):
+                for s_ in range(3):
+                    M[r_, s_] -= d[r_] * g[s_]        # (x_b - x_a) (x) V grad W  (6.9)
+                    if use:
+                        G[r_, s_] += e[r_] * g[s_]
+        L = np.empty((3, 3))
+        _inv3(M, L)
+        K = np.zeros((3, 3))                          # K = G L^T (L is symmetric)
+        for r_ in range(3):
+            for s_ in range(3):
+                acc = 0.0
+                for k in range(3):
+                    acc += G[r_, k] * L[s_, k]
+                K[r_, s_] = acc
+        if tangent:
+            kappa[i] = -0.5 * _tangent_trace(nhat[i, 0], nhat[i, 1], nhat[i, 2], K)
+        else:
+            kappa[i] = -0.5 * (K[0, 0] + K[1, 1] + K[2, 2])
+        Sn[i] = sn
+
+
+def _angle(scene, key, default=None):
+    val = getattr(scene, key, default)
+    if val is None:
+        return None
+    try:
+        v = float(val)
+    except (TypeError, ValueError):
+        v = float("nan")
+    if not (np.isfinite(v) and 0.0 < v < 180.0):
+        raise InputError(key, "a contact angle in degrees strictly between 0 and 180", val)
+    return v
+
+
+class _Interface(Term):
+    """A term that works at the free surface inside the flow step (see the module docstring)."""
+
+    requires = ("flow",)
+
+    def __init__(self, scene):
+        super().__init__(scene)
+        self.flow = None
+        eps = getattr(scene, "normal_threshold", 0.1)
+        try:
+            self.eps_h = float(eps)
+        except (TypeError, ValueError):
+            self.eps_h = float("nan")
+        if not (np.isfinite(self.eps_h) and self.eps_h > 0.0):
+            raise InputError("normal_threshold", "epsilon_n > 0 in units of 1/h (Eqs. 6.5, 6.29; "
+                             "the thesis uses 0.1-0.3)", eps)
+        self.eps = self.eps_h / scene.h
+        self.stats = {"calls": 0, "time_s": 0.0, "surface_max": 0, "kept_normals_max": 0}
+
+    def attach(self, terms):
+        if "flow" not in terms:
+            raise InputError("physics", f"'flow' declared with '{self.name}' (it acts on the "
+                             "liquid's free surface)", repr(list(terms)))
+        self.flow = terms["flow"]
+        self.flow.add_interface_term(self)
+
+    def step(self, ctx, dt):
+        """Nothing of its own: the flow calls :meth:`interface` inside its step."""
+
+    def sigma(self, particles):
+        """sigma_a of the owned particles (the material's, at T where the scene has heat)."""
+        blocks = particles.owned("block")
+        T = particles.owned("T") if "T" in particles else None
+        out = np.zeros(particles.n_own)
+        for bi, b in enumerate(self.scene.blocks):
+            sel = blocks == bi
+            if sel.any() and b.material.has("sigma"):
+                out[sel] = b.material.value("sigma", None if T is None else T[sel],
+                                            n=int(sel.sum()))
+        return out
+
+    def dt_limit(self, particles):
+        liquid = particles.owned("species") == LIQUID
+        if not liquid.any():
+            return np.inf
+        sig = self.sigma(particles)[liquid]
+        rho = particles.owned("rho")[liquid]
+        pos = sig > 0
+        if not pos.any():
+            return np.inf
+        h = self.scene.h
+        return float(np.min(np.sqrt(h ** 3 * rho[pos] / (2.0 * np.pi * sig[pos]))))   # (4.66)
+
+    def liquid_normals(self, ctx, nb, shared):
+        """n^lg,1 (6.4-6.6) of the liquid from liquid neighbours, once per step: (n^, |n~|)."""
+        if "liquid" not in shared:
+            p = ctx.particles
+            n = p.n_own
+            raw_normals(p["x"], p["vol"], p["species"], NEIGHBOURS_LIQUID, True, nb.indptr,
+                        nb.indices, ctx.h, ctx.dim, p["n_raw"][:n])
+            ctx.refresh(["n_raw"])
+            smooth_normals(p["x"], p["vol"], p["species"], p["n_raw"], NEIGHBOURS_LIQUID,
+                           self.eps, nb.indptr, nb.indices, ctx.h, ctx.dim, p["n_hat"][:n],
+                           p["n_mag"][:n])
+            ctx.refresh(["n_hat", "n_mag"])
+            shared["liquid"] = True
+        return ctx.particles["n_hat"], ctx.particles["n_mag"]
+
+    def _record(self, ctx, t0, surface, kept):
+        import time
+        self.stats["calls"] += 1
+        self.stats["time_s"] += time.perf_counter() - t0
+        self.stats["surface_max"] = max(self.stats["surface_max"], int(surface))
+        self.stats["kept_normals_max"] = max(self.stats["kept_normals_max"], int(kept))
+
+    def report(self):
+        return dict(self.stats)
+
+
+class YoungLaplace(_Interface):
+    """Surface tension as the Young-Laplace boundary pressure (thesis Sec. 6.1, Eqs. 6.1-6.16)."""
+
+    name = "young_laplace"
+    material_properties = ("sigma",)
+    fields = {"n_raw": (np.float64, 3), "n_hat": (np.float64, 3), "n_mag": (np.float64, 1),
+              "curvature": (np.float64, 1), "shepard_n": (np.float64, 1)}
+    output = ("curvature", "n_hat", "p_ext")
+
+    def interface(self, ctx, nb, S, Sl, acc, shared):
+        import time
+        t0 = time.perf_counter()
+        p = ctx.particles
+        n = p.n_own
+        nhat, nmag = self.liquid_normals(ctx, nb, shared)
+        liquid_curvature(p["x"], p["vol"], p["species"], nhat, nmag, True, nb.indptr,
+                         nb.indices, ctx.h, ctx.dim, p["curvature"][:n], p["shepard_n"][:n])
+        kappa = p.owned("curvature")
+        surface = (p.owned("species") == LIQUID) & (S <= self.flow.thr)
+        sig = self.sigma(p)
+        dp = sig * kappa * (1.0 + 1.0 / np.where(Sl > 0, Sl, 1.0))                  # (6.15)
+        p.owned("p_ext")[surface] += dp[surface]                                     # (6.16)
+        self._record(ctx, t0, surface.sum(), (nmag[:n] > 0).sum())
+
+
+class CSF(_Interface):
+    """Continuum surface force at a free surface (thesis Sec. 6.2, Eqs. 6.24-6.29, 6.51)."""
+
+    name = "csf"
+    material_properties = ("sigma",)
+    fields = {"n_raw": (np.float64, 3), "n_hat": (np.float64, 3), "n_mag": (np.float64, 1),
+              "curvature": (np.float64, 1), "shepard_n": (np.float64, 1)}
+    output = ("curvature", "n_hat")
+
+    def __init__(self, scene):
+        super().__init__(scene)
+        self.wetting = None
+
+    def check(self, scene, generated):
+        if "young_laplace" in scene.physics:
+            raise InputError("physics", "one normal surface-tension model: 'young_laplace' or "
+                             "'csf'", repr(list(scene.physics)))
+
+    def interface(self, ctx, nb, S, Sl, acc, shared):
+        import time
+        t0 = time.perf_counter()
+        p = ctx.particles
+        n = p.n_own
+        if self.wetting is not None:
+            nhat, nmag = self.wetting.curvature(ctx, nb, shared)
+        else:
+            nhat, nmag = self.liquid_normals(ctx, nb, shared)
+            liquid_curvature(p["x"], p["vol"], p["species"], nhat, nmag, False, nb.indptr,
+                             nb.indices, ctx.h, ctx.dim, p["curvature"][:n], p["shepard_n"][:n])
+        kappa = p.owned("curvature")
+        Sn = p.owned("shepard_n")
+        kept = nmag[:n] > 0
+        sig = self.sigma(p)
+        rho = p.owned("rho")
+        f = np.zeros(n)
+        f[kept] = -(1.0 + 1.0 / Sn[kept]) * sig[kept] / rho[kept] * kappa[kept] * nmag[:n][kept]
+        acc += f[:, None] * nhat[:n]                                                  # (6.28)
+        self._record(ctx, t0, kept.sum(), kept.sum())
