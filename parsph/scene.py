@@ -207,7 +207,10 @@ class Scene:
     Surface tension (physics ``young_laplace``, ``csf``, ``wetting``, ``marangoni``,
     docs/surface_tension.md): ``normal_threshold`` (epsilon_n of Eqs. 6.5/6.29 in units of 1/h,
     0.1), ``contact_angle`` (Theta_inf in degrees, for ``wetting``), ``contact_angle_solid``
-    (Theta_inf^s of Eq. 6.43 in degrees; None = Theta_inf).
+    (Theta_inf^s of Eq. 6.43 in degrees; None = Theta_inf), ``pairwise_range`` (the pair
+    force's range in units of h for ``pairwise_tension``, 2), ``marangoni_layer`` (the
+    interfacial layer Marangoni forces act on: None = "mesh" with a laser, else "cone"; see
+    :mod:`parsph.physics.marangoni`).
     Time series: ``monitor`` (None, or a function ``(run) -> {name: number}`` evaluated on every
     rank after a step, as a case's ``report``; its rows go to ``<out>/monitor.csv`` and to
     ``run.monitor`` in the report) every ``monitor_every`` seconds of simulated time (0: every
@@ -221,7 +224,8 @@ class Scene:
                    "dT_control", "latent_smoothing", "interface_shepard", "surface_flux", "ambient_T",
                    "ambient_pressure", "ray_density", "laser_mesh_every", "laser_alpha",
                    "laser_optics", "ray_seed", "ray_radius", "laser_shepard", "laser_mesh_radius",
-                   "normal_threshold", "contact_angle", "contact_angle_solid", "monitor_every")
+                   "normal_threshold", "contact_angle", "contact_angle_solid", "monitor_every",
+                   "pairwise_range", "marangoni_layer")
 
     def __init__(self, name, *, physics, dx, end_time, h_over_dx=1.2, cfl=0.25, dim=3,
                  domain=None, periodic=(), max_steps=None, output_every=None, output_fields=None,
@@ -235,6 +239,7 @@ class Scene:
                  laser_alpha=1.35, laser_mesh_select=None, laser_optics="clean", ray_seed=0,
                  ray_radius=None, laser_shepard=0.95, laser_mesh_radius=None,
                  normal_threshold=0.1, contact_angle=None, contact_angle_solid=None,
+                 pairwise_range=2.0, marangoni_layer=None,
                  monitor=None, monitor_every=0.0, description=""):
         self.name = str(name)
         self.physics = list(physics)
@@ -283,6 +288,8 @@ class Scene:
         self.normal_threshold = normal_threshold
         self.contact_angle = contact_angle
         self.contact_angle_solid = contact_angle_solid
+        self.pairwise_range = pairwise_range
+        self.marangoni_layer = marangoni_layer
         self.monitor = monitor
         self.monitor_every = monitor_every
         self.description = description

@@ -52,9 +52,9 @@ def settings(p):
 
 
 def build(p):
-    if p.method not in ("young_laplace", "csf"):
+    if p.method not in ("young_laplace", "csf", "pairwise_tension"):
         from parsph.errors import InputError
-        raise InputError("method", "'young_laplace' or 'csf'", repr(p.method))
+        raise InputError("method", "'young_laplace', 'csf' or 'pairwise_tension'", repr(p.method))
     eta, hdx, eps = settings(p)
     dx = p.r0 / p.resolution
     liquid = materials.Constant("liquid", rho=p.rho, eta=eta, sigma=p.sigma)

@@ -4,11 +4,14 @@ from .base import Context, Term  # noqa: F401
 from .flow import IncompressibleFlow
 from .heat import HeatConduction
 from .laser import LaserHeating
+from .marangoni import Marangoni
 from .surface_losses import EvaporationLoss, SurfaceRadiation
-from .surface_tension import CSF, YoungLaplace
+from .surface_tension import CSF, PairwiseTension, YoungLaplace
+from .wetting import Wetting
 
 REGISTRY = {cls.name: cls for cls in (HeatConduction, IncompressibleFlow, SurfaceRadiation,
-                                      EvaporationLoss, LaserHeating, YoungLaplace, CSF)}
+                                      EvaporationLoss, LaserHeating, YoungLaplace, CSF,
+                                      PairwiseTension, Marangoni, Wetting)}
 
 
 def build_terms(scene):

@@ -23,14 +23,15 @@ particles.
   normal's length (zero where discarded), the delta function of Eq. 6.26.
 * ``wetting`` (Sec. 6.2.1, with ``csf``): contact angles ``contact_angle`` Theta_inf and, for
   Theta_inf <= 90 degrees, ``contact_angle_solid`` Theta_inf^s (Table 6.1; both in degrees).
-  See :class:`Wetting`.
+  See :mod:`parsph.physics.wetting`.
 * ``marangoni`` (Sec. 6.2.2, with ``heat``): f = sigma_T/(rho dx) (grad T - (grad T . n^) n^)
-  (6.54-6.56) on the interfacial layer, off where S^s_a > 0.5.  See :class:`Marangoni`.
+  (6.54-6.56) on the interfacial layer, off where S^s_a > 0.5: :mod:`parsph.physics.marangoni`.
 
 The surface-tension limit of Eq. 4.66, sqrt(h^3 rho / (2 pi sigma)), joins the CFL of every
 term that uses sigma.
 """
 import math
+import time
 
 import numpy as np
 
@@ -297,7 +298,6 @@ class _Interface(Term):
         return ctx.particles["n_hat"], ctx.particles["n_mag"]
 
     def _record(self, ctx, t0, surface, kept):
-        import time
         self.stats["calls"] += 1
         self.stats["time_s"] += time.perf_counter() - t0
         self.stats["surface_max"] = max(self.stats["surface_max"], int(surface))
@@ -317,7 +317,6 @@ class YoungLaplace(_Interface):
     output = ("curvature", "n_hat", "p_ext")
 
     def interface(self, ctx, nb, S, Sl, acc, shared):
-        import time
         t0 = time.perf_counter()
         p = ctx.particles
         n = p.n_own
@@ -351,7 +350,6 @@ class CSF(_Interface):
                              "'csf'", repr(list(scene.physics)))
 
     def interface(self, ctx, nb, S, Sl, acc, shared):
-        import time
         t0 = time.perf_counter()
         p = ctx.particles
         n = p.n_own
@@ -370,3 +368,94 @@ class CSF(_Interface):
         f[kept] = -(1.0 + 1.0 / Sn[kept]) * sig[kept] / rho[kept] * kappa[kept] * nmag[:n][kept]
         acc += f[:, None] * nhat[:n]                                                  # (6.28)
         self._record(ctx, t0, kept.sum(), kept.sum())
+
+
+@njit(parallel=True)
+def pairwise_accel(x, vol, rho, species, s_ll, s_ls, R, indptr, indices, out):
+    """Pairwise cohesion and adhesion: F_ab = s_ab cos(3 pi r / (2 R)) (x_a - x_b)/r for
+    r < R (repulsive below R/3, attractive beyond), s_ab = s_ll between liquid particles and
+    s_ls between a liquid and a solid or wall particle; adds F_ab / m_a to the liquid rows of
+    ``out`` (m_a = rho_a V_a)."""
+    n = indptr.shape[0] - 1
+    k = 1.5 * math.pi / R
+    for i in prange(n):
+        if species[i] != 0:
+            continue
+        g0 = 0.0
+        g1 = 0.0
+        g2 = 0.0
+        for q in range(indptr[i], indptr[i + 1]):
+            j = indices[q]
+            d0, d1, d2, r = separation(x, i, j)
+            if r == 0.0 or r >= R:
+                continue
+            s = s_ll if species[j] == 0 else s_ls
+            c = s * math.cos(k * r) / r
+            g0 += c * d0
+            g1 += c * d1
+            g2 += c * d2
+        m = rho[i] * vol[i]
+        out[i, 0] += g0 / m
+        out[i, 1] += g1 / m
+        out[i, 2] += g2 / m
+
+
+def pairwise_strength(sigma, dx, R):
+    """s_ll of :func:`pairwise_accel` for a surface tension ``sigma`` on a lattice of spacing
+    dx with interaction range R, from the Kirkwood-Buff relation of a pair force F(r) (positive
+    repulsive) in a liquid of uniform number density n = 1/dx^3,
+    sigma = -(pi n^2 / 8) int_0^R r^4 F(r) dr, with F = s cos(3 pi r/(2R)):
+    sigma = -(pi / 8) s R^5 J / dx^6, J = int_0^1 x^4 cos(3 pi x / 2) dx."""
+    t = np.linspace(0.0, 1.0, 20001)
+    f = t ** 4 * np.cos(1.5 * np.pi * t)
+    J = float(np.sum(0.5 * (f[1:] + f[:-1]) * np.diff(t)))
+    return -8.0 * sigma * dx ** 6 / (np.pi * R ** 5 * J)
+
+
+class PairwiseTension(_Interface):
+    """Surface tension and wetting by pairwise forces between particles (for surfaces the
+    normals cannot follow, such as powder beds; the thesis's Sec. 7 uses the model of Nair &
+    Poeschel (2018), whose formula the text does not give).
+
+    The force is the cosine pair force of Tartakovsky & Meakin (2005) over the range
+    ``pairwise_range`` R (in units of h, default 2: the kernel support), cohesive between liquid
+    particles with s_ll from the Kirkwood-Buff relation (:func:`pairwise_strength`) so that a
+    flat surface has the material's sigma in the mean-field limit; liquid-solid pairs attract
+    with s_ls = s_ll (1 + cos Theta) / 2, Young's relation cos Theta = 2 s_ls/s_ll - 1 for pair
+    forces (``contact_angle`` Theta, default 90 degrees; solids do not move).  The pair forces
+    also carry a cohesive (virial) pressure, so the pressure inside a drop is that plus
+    2 sigma / R: a drop's Laplace pressure is measured as the difference between two radii.
+    The sigma of the first liquid block is used (constant: the model has no Marangoni term)."""
+
+    name = "pairwise_tension"
+    material_properties = ("sigma",)
+    fields = {}
+    output = ()
+
+    def check(self, scene, generated):
+        if {"young_laplace", "csf"} & set(scene.physics):
+            raise InputError("physics", "one surface-tension model: 'pairwise_tension' or one "
+                             "of 'young_laplace', 'csf'", repr(list(scene.physics)))
+        rng = getattr(scene, "pairwise_range", 2.0)
+        if not (isinstance(rng, (int, float)) and 0.5 <= rng <= 2.0):
+            raise InputError("pairwise_range", "the interaction range in units of h, in "
+                             "[0.5, 2] (the neighbour list reaches 2 h)", rng)
+        self.R = float(rng) * scene.h
+        theta = _angle(scene, "contact_angle")
+        theta = 90.0 if theta is None else theta
+        liquid = [b for b in scene.blocks if b.species in ("liquid", "fluid")]
+        sigma = float(liquid[0].material.value("sigma", n=1)[0])
+        self.s_ll = pairwise_strength(sigma, float(scene.dx), self.R)
+        self.s_ls = 0.5 * self.s_ll * (1.0 + math.cos(math.radians(theta)))
+
+    def interface(self, ctx, nb, S, Sl, acc, shared):
+        t0 = time.perf_counter()
+        p = ctx.particles
+        pairwise_accel(p["x"], p["vol"], p["rho"], p["species"], self.s_ll, self.s_ls, self.R,
+                       nb.indptr, nb.indices, acc)
+        self._record(ctx, t0, 0, 0)
+
+    def report(self):
+        out = dict(self.stats)
+        out.update(s_ll=self.s_ll, s_ls=self.s_ls, range_m=self.R)
+        return out

@@ -1,0 +1,153 @@
+"""Oscillation of a free drop (thesis Secs. 6.1.2.2 and 6.2.3.2).
+
+Physics: flow with ``young_laplace`` or ``csf`` (``--set method=...``).
+Scenes, as the thesis's (sigma = 0.01 N/m, rho = 1000 kg/m^3, no gravity):
+
+* ``shape=ellipsoid`` (YL, Sec. 6.1.2.2): x^2/a^2 + (y^2 + z^2)/b^2 <= 1 with a = 2 mm and
+  b = 1 mm, i.e. a = 1.59 r0 and b = 0.794 r0 for the equilibrium radius r0 = (a b^2)^(1/3)
+  = 1.26 mm (the extraction prints 0.159 r0 for a: that ellipsoid would not have the volume of
+  r0, and its Rayleigh period would not be the 0.0314 s the text quotes); eta = 6.5e-3 Pa s,
+  h = 2.5 dx.  Reference: Rayleigh's period T = pi sqrt(r0^3 rho / (2 sigma)) (6.19).
+  The thesis measured 0.0358 s (14.1 %) with 66,928 particles (dx = 50 um, r0/dx = 25.2).
+* ``shape=p2`` (CSF, Sec. 6.2.3.2): r(theta) = r0 (1 + 0.08 P2(cos theta) - 0.08^2/5) about
+  the x axis (6.61) with r0 = 1 mm, eta = 5e-3 Pa s, h = 2 dx, epsilon_n = 0.3/h (as its
+  Laplace case).  Reference: omega = sqrt(8 sigma/(rho r0^3)) = 282.8 1/s and lambda =
+  5 eta/(rho r0^2) = 25 1/s (6.60); the thesis fitted 261.5 and 22.44 1/s (7.5 %, 5.1 %) with
+  33,240 particles (r0/dx = 20).
+
+Measured: the drop's half extent along x (the largest |x - x_c| of a liquid particle plus
+dx/2) sampled by the scene monitor; a damped cosine A exp(-lambda t) cos(omega t + phi) + c
+(6.62) is fitted to it (least squares, scipy).  Reports omega, lambda, the period 2 pi/omega
+and their relative errors against the reference of the shape's section.
+
+    python -m parsph cases/validation/drop_oscillation.py --set method=csf --set shape=p2
+"""
+import math
+
+import numpy as np
+
+from parsph import Mask, Scene, materials
+
+PARAMETERS = dict(
+    method="csf", shape=None,      # shape None: "ellipsoid" for YL, "p2" for CSF
+    resolution=10.0,               # r0 / dx
+    sigma=0.01, rho=1000.0, eta=None, h_over_dx=None, normal_threshold=None,
+    periods=1.5,                   # simulated time in reference periods
+    samples_per_period=40, cfl=0.25,
+)
+
+STUDY = {"resolution": [8.0, 12.0]}
+
+
+def geometry(p):
+    shape = p.shape or ("ellipsoid" if p.method == "young_laplace" else "p2")
+    yl = p.method == "young_laplace"
+    if shape == "ellipsoid":
+        a, b = 2e-3, 1e-3
+        r0 = (a * b * b) ** (1.0 / 3.0)
+    elif shape == "p2":
+        r0 = 1e-3
+        a = r0 * (1 + 0.08 - 0.08 ** 2 / 5)
+        b = r0 * (1 - 0.04 - 0.08 ** 2 / 5)
+    else:
+        from parsph.errors import InputError
+        raise InputError("shape", "'ellipsoid' or 'p2'", repr(p.shape))
+    eta = p.eta if p.eta is not None else (6.5e-3 if shape == "ellipsoid" else 5e-3)
+    hdx = p.h_over_dx if p.h_over_dx is not None else (2.5 if yl else 2.0)
+    eps = p.normal_threshold if p.normal_threshold is not None else (0.1 if yl else 0.3)
+    return shape, r0, a, b, eta, hdx, eps
+
+
+def build(p):
+    if p.method not in ("young_laplace", "csf", "pairwise_tension"):
+        from parsph.errors import InputError
+        raise InputError("method", "'young_laplace', 'csf' or 'pairwise_tension'", repr(p.method))
+    shape, r0, a, b, eta, hdx, eps = geometry(p)
+    dx = r0 / p.resolution
+    omega = math.sqrt(8 * p.sigma / (p.rho * r0 ** 3))                         # (6.60)
+    lam = 5 * eta / (p.rho * r0 ** 2)                                         # (6.60)
+    T_rayleigh = math.pi * math.sqrt(r0 ** 3 * p.rho / (2 * p.sigma))          # (6.19)
+    period = T_rayleigh
+    end = p.periods * period
+    liquid = materials.Constant("liquid", rho=p.rho, eta=eta, sigma=p.sigma)
+
+    if shape == "ellipsoid":
+        def inside(x):
+            return (x[:, 0] / a) ** 2 + (x[:, 1] ** 2 + x[:, 2] ** 2) / b ** 2 <= 1.0
+    else:
+        def inside(x):
+            r = np.linalg.norm(x, axis=1)
+            c = np.where(r > 0, x[:, 0] / np.where(r > 0, r, 1.0), 1.0)
+            return r <= r0 * (1 + 0.08 * 0.5 * (3 * c * c - 1) - 0.08 ** 2 / 5)   # (6.61)
+
+    R = max(a, b) * 1.3 + 2 * hdx * dx
+    ext = np.array([a, b, b]) * 1.05
+    scene = Scene(f"drop_oscillation_{shape}", physics=["flow", p.method], dx=dx,
+                  h_over_dx=hdx, cfl=p.cfl, end_time=end, output_every=end / 6,
+                  viscosity="4.41" if p.method == "young_laplace" else "4.38",
+                  normal_threshold=eps, domain=((-R, -R, -R), (R, R, R)),
+                  monitor_every=period / p.samples_per_period)
+    scene.add("drop", Mask(inside, -ext, ext), species="liquid", material=liquid)
+
+    def monitor(run):
+        x = run.x("liquid")
+        n = run.count("liquid")
+        c = np.array([run.sum(np.sum(x[:, k])) for k in range(3)]) / n
+        d = np.abs(x - c)
+        half = [run.max(d[:, k].max() if len(d) else 0.0) + 0.5 * dx for k in range(3)]
+        u = run.field("u", "liquid")
+        ke = 0.5 * p.rho * dx ** 3 * run.sum(np.sum(u * u))
+        return {"half_x": half[0], "half_y": half[1], "half_z": half[2], "kinetic_J": ke,
+                "centre_x": c[0]}
+
+    def report(run):
+        rows = run.monitor
+        t = np.array([r["time"] for r in rows])
+        ax = np.array([r["half_x"] for r in rows])
+        fit = fit_damped(t, ax, omega)
+        metrics = {"omega_fit": fit["omega"], "lambda_fit": fit["lambda"],
+                   "period_fit_s": 2 * math.pi / fit["omega"] if fit["omega"] > 0 else float("nan"),
+                   "omega_ref": omega, "lambda_ref": lam, "period_rayleigh_s": T_rayleigh,
+                   "amplitude_fit": fit["A"], "fit_rms_over_dx": fit["rms"] / dx,
+                   "samples": len(t), "kinetic_end_J": rows[-1]["kinetic_J"],
+                   "h_over_dx": hdx, "normal_threshold": eps,
+                   "sigma_from_omega": fit["omega"] ** 2 * p.rho * r0 ** 3 / 8}
+        errors = {"omega": abs(fit["omega"] - omega) / omega}
+        if shape == "p2":
+            errors["damping"] = abs(fit["lambda"] - lam) / lam
+            ref = (f"viscous drop (Eq. 6.60): omega = {omega:.4g} 1/s, lambda = {lam:.4g} 1/s")
+        else:
+            errors = {"period": abs(2 * math.pi / fit["omega"] - T_rayleigh) / T_rayleigh}
+            ref = f"Rayleigh's inviscid period (Eq. 6.19) T = {T_rayleigh:.4g} s"
+        return {"metrics": metrics, "reference": ref, "errors": errors}
+
+    scene.monitor = monitor
+    scene.report = report
+    return scene
+
+
+def fit_damped(t, y, omega0):
+    """Least-squares fit of y = A exp(-lambda t) cos(omega t + phi) + c (Eq. 6.62, with a phase
+    and an offset: the equilibrium half axis is not known beforehand); starts at omega0."""
+    from scipy.optimize import curve_fit
+
+    def model(tt, A, lam, om, phi, c):
+        return A * np.exp(-lam * tt) * np.cos(om * tt + phi) + c
+
+    if len(t) < 6:
+        return {"A": float("nan"), "lambda": float("nan"), "omega": float("nan"), "rms": float("nan")}
+    c0 = float(np.mean(y))
+    A0 = float(y[0] - c0)
+    best = None
+    for om in (0.8 * omega0, omega0, 1.2 * omega0):
+        try:
+            par, _ = curve_fit(model, t, y, p0=[A0, 10.0, om, 0.0, c0], maxfev=20000)
+        except RuntimeError:
+            continue
+        rms = float(np.sqrt(np.mean((model(t, *par) - y) ** 2)))
+        if best is None or rms < best[1]:
+            best = (par, rms)
+    if best is None:
+        return {"A": float("nan"), "lambda": float("nan"), "omega": float("nan"), "rms": float("nan")}
+    A, lam, om, phi, c = best[0]
+    return {"A": float(abs(A)), "lambda": float(lam), "omega": float(abs(om)), "rms": best[1]}

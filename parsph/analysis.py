@@ -1,0 +1,71 @@
+"""Measures of a liquid body that cases' ``monitor`` and ``report`` functions share.
+
+Every function takes the :class:`~parsph.simulation.RunView` a case sees and returns global
+values (the same on every rank): they reduce over the ranks and never touch MPI directly.
+"""
+import numpy as np
+
+
+def centroid(run, species="liquid"):
+    """Centre of mass of the ``species`` particles (equal volumes)."""
+    x = run.x(species)
+    n = max(run.count(species), 1)
+    return np.asarray(run.sum(x.sum(axis=0) if len(x) else np.zeros(3)), float) / n
+
+
+def kinetic_energy(run, rho, dx, species="liquid"):
+    """sum_a 1/2 rho dx^3 |u_a|^2 [J] over the ``species`` particles."""
+    u = run.field("u", species)
+    return 0.5 * rho * dx ** 3 * run.sum(float(np.sum(u * u)))
+
+
+def max_speed(run, species="liquid"):
+    u = run.field("u", species)
+    return run.max(float(np.max(np.linalg.norm(u, axis=1))) if len(u) else 0.0)
+
+
+def half_extents(run, c, dx, species="liquid"):
+    """(lower, upper) half extents along x, y, z from ``c``: the largest distance of a particle
+    below and above ``c`` on each axis plus dx/2 (the particle's own half spacing)."""
+    x = run.x(species) - c
+    if len(x):
+        both = np.concatenate([-x.min(axis=0), x.max(axis=0)])
+    else:
+        both = np.full(6, -np.inf)
+    both = np.asarray(run.max(both), float)
+    return both[:3] + 0.5 * dx, both[3:] + 0.5 * dx
+
+
+def farthest(run, c, species="liquid"):
+    """The largest distance of a particle from ``c``."""
+    x = run.x(species) - c
+    return run.max(float(np.max(np.linalg.norm(x, axis=1))) if len(x) else 0.0)
+
+
+def slice_radii(run, axis, lo, length, dx, width=None, species="liquid"):
+    """Radius of the body about the coordinate axis ``axis`` in slices of ``width`` (default
+    dx) from ``lo`` over ``length`` (periodic): the largest distance of a particle of the slice
+    from the axis plus dx/2 (0 for an empty slice).  Returns the radii of all slices."""
+    x = run.x(species)
+    width = dx if width is None else width
+    nbin = int(round(length / width))
+    other = [k for k in range(3) if k != axis]
+    r = np.zeros(nbin)
+    if len(x):
+        k = np.clip(np.floor((x[:, axis] - lo) / width).astype(int) % nbin, 0, nbin - 1)
+        d = np.linalg.norm(x[:, other], axis=1)
+        np.maximum.at(r, k, d + 0.5 * dx)
+    return np.asarray(run.max(r), float)
+
+
+def out_of(run, c, radius, species="liquid"):
+    """How many particles are farther than ``radius`` from ``c`` (ejected particles)."""
+    x = run.x(species) - c
+    return int(run.sum(int(np.sum(np.linalg.norm(x, axis=1) > radius))))
+
+
+def out_of_cylinder(run, radius, axis=0, species="liquid"):
+    """How many particles are farther than ``radius`` from the coordinate axis ``axis``."""
+    x = run.x(species)
+    other = [k for k in range(3) if k != axis]
+    return int(run.sum(int(np.sum(np.linalg.norm(x[:, other], axis=1) > radius))))

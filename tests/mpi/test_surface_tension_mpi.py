@@ -1,0 +1,34 @@
+"""Surface tension on one and two ranks: the slab boundary cuts the drop through its centre,
+so normals, curvatures and the Laplace pressure of particles next to the cut are computed from
+ghost values (n_raw, n_hat, n_mag are refreshed between the passes).  The curvature does not
+go through the solver and must agree to round-off; pressure and velocity to the solver's
+tolerance (BiCGSTAB + BoomerAMG at rtol 1e-8, rows in another order on two ranks)."""
+import numpy as np
+import pytest
+from mpi4py import MPI
+
+from tests.helpers import ROOT, by_gid, latest, one_and_two
+
+LAPLACE = ROOT / "cases" / "validation" / "laplace_drop.py"
+
+
+@pytest.mark.mpi(min_size=2)
+@pytest.mark.timeout(300, method="thread")
+@pytest.mark.parametrize("method", ["young_laplace", "csf"])
+def test_surface_tension_one_vs_two_ranks(shared_tmp, method):
+    tmp = shared_tmp / method
+    _, s2 = one_and_two(LAPLACE, tmp, {"method": method, "resolution": 6.0}, max_steps=8)
+    if MPI.COMM_WORLD.rank != 0:
+        return
+    d = s2["decomposition"]
+    assert min(d["owned"]) > 0
+    k1, p1, u1, x1 = by_gid(latest(tmp, "one"), "curvature", "p", "u", "x")
+    k2, p2, u2, x2 = by_gid(latest(tmp, "two"), "curvature", "p", "u", "x")
+    assert np.abs(k1).max() > 0 and np.abs(u1).max() > 0     # not a trivial comparison
+    # positions after 8 steps carry the solver's tolerance through u: 1e-6 of dx is far below
+    # what a missing ghost would do (a whole neighbour's contribution, 1e-2 of kappa)
+    dx = 1e-3 / 6.0
+    assert np.abs(x1 - x2).max() < 1e-6 * dx
+    assert np.abs(k1 - k2).max() < 1e-6 * np.abs(k1).max()
+    assert np.abs(p1 - p2).max() < 1e-6 * np.abs(p1).max()
+    assert np.abs(u1 - u2).max() < 1e-6 * np.abs(u1).max()

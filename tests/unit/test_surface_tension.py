@@ -1,0 +1,188 @@
+"""Surface tension kernels on lattice spheres, bad input, and the cost of not declaring it.
+
+The curvature tests take a sphere cut from the cubic lattice (the initial state of every drop
+case) and compare the mean curvature of its outer particle layers with 1/R.
+"""
+import numpy as np
+import pytest
+from mpi4py import MPI
+
+from parsph.api import prepare_case, run_case
+from parsph.errors import InputError
+from parsph.kernels import NeighbourList
+from parsph.physics import surface_tension as st
+from parsph.physics.flow import shepard_split
+from tests.helpers import ROOT
+
+LAPLACE = ROOT / "cases" / "validation" / "laplace_drop.py"
+HYDRO = ROOT / "cases" / "validation" / "hydrostatic.py"
+
+
+def lattice_sphere(res, hdx, eps_h, tangent, offset=0.0):
+    """kappa r0, |n~| h, S^n, S^l and r/r0 of a lattice sphere of radius 1 with dx = 1/res."""
+    dx = 1.0 / res
+    h = hdx * dx
+    m = int(res) + 2
+    g = (np.arange(-m, m) + 0.5) * dx + offset * dx
+    X = np.array(np.meshgrid(g, g, g, indexing="ij")).reshape(3, -1).T
+    X = X[np.linalg.norm(X, axis=1) <= 1.0]
+    n = len(X)
+    vol = np.full(n, dx ** 3)
+    sp = np.zeros(n, np.int8)
+    nb = NeighbourList(X, n, 2 * h)
+    S, Sl = np.zeros(n), np.zeros(n)
+    shepard_split(X, vol, sp, nb.indptr, nb.indices, h, 3, S, Sl)
+    raw = np.zeros((n, 3))
+    st.raw_normals(X, vol, sp, st.NEIGHBOURS_LIQUID, True, nb.indptr, nb.indices, h, 3, raw)
+    nhat, nmag = np.zeros((n, 3)), np.zeros(n)
+    st.smooth_normals(X, vol, sp, raw, st.NEIGHBOURS_LIQUID, eps_h / h, nb.indptr, nb.indices,
+                      h, 3, nhat, nmag)
+    kappa, Sn = np.zeros(n), np.zeros(n)
+    st.liquid_curvature(X, vol, sp, nhat, nmag, tangent, nb.indptr, nb.indices, h, 3, kappa, Sn)
+    r = np.linalg.norm(X, axis=1)
+    return dict(x=X, r=r, kappa=kappa, nhat=nhat, nmag=nmag * h, Sn=Sn, Sl=Sl, S=S, dx=dx)
+
+
+@pytest.mark.parametrize("res", [10, 20])
+def test_young_laplace_curvature_of_lattice_sphere(res):
+    """The tangent-space curvature (6.7-6.14) of the outermost layer (r > 1 - dx) is 1/R to
+    within 12 %: measured 1.113 (r0/dx = 10) and 1.064 (20), approaching 1 as dx shrinks; the
+    normals point radially out to 1e-3."""
+    s = lattice_sphere(res, 2.5, 0.15 if res < 13 else 0.1, True)
+    outer = s["r"] > 1 - s["dx"]
+    assert np.all(s["nmag"][outer] > 0)
+    k = s["kappa"][outer].mean()
+    assert 0.97 < k < 1.12, k
+    radial = np.sum(s["nhat"][outer] * s["x"][outer], axis=1) / s["r"][outer]
+    assert radial.min() > 0.998
+    # the bulk keeps no normal: no curvature, no pressure
+    assert np.all(s["kappa"][s["r"] < 0.5] == 0.0)
+
+
+def test_csf_divergence_leaves_out_discarded_normals():
+    """The CSF curvature (6.51) sums over neighbours with a kept normal: the outer layer gets
+    1/R to within 12 % (measured 0.989 at r0/dx = 10, 0.879-1.088 at 20).  Summing the zero
+    normals of discarded neighbours (Eq. 6.51 read literally) gave 2.5-3.3/R."""
+    for res, eps in ((10, 0.3), (20, 0.1)):
+        s = lattice_sphere(res, 2.0, eps, False)
+        outer = s["r"] > 1 - s["dx"]
+        k = s["kappa"][outer].mean()
+        assert 0.88 < k < 1.12, (res, k)
+
+
+def test_curvature_does_not_depend_on_lattice_offset():
+    """Shifting the lattice by a fraction of dx changes the outer layer's mean curvature by
+    less than 5 % (an asymmetric initial lattice, Fig. 6.2a's r0/dx = 13.3, must not bias it)."""
+    a = lattice_sphere(12, 2.5, 0.15, True)
+    b = lattice_sphere(12, 2.5, 0.15, True, offset=0.37)
+    ka = a["kappa"][a["r"] > 1 - a["dx"]].mean()
+    kb = b["kappa"][b["r"] > 1 - b["dx"]].mean()
+    assert abs(ka - kb) / ka < 0.05, (ka, kb)
+
+
+def test_tangent_trace_of_a_known_tensor():
+    """t1.K t1 + t2.K t2 for K = diag(1, 2, 3) and n = z is 1 + 2 (the normal's 3 removed); for
+    n = y (t1 falls back to n x x) it is 1 + 3."""
+    K = np.diag([1.0, 2.0, 3.0])
+    assert st._tangent_trace(0.0, 0.0, 1.0, K) == pytest.approx(3.0)
+    assert st._tangent_trace(0.0, 1.0, 0.0, K) == pytest.approx(4.0)
+
+
+@pytest.mark.parametrize("sets, what", [
+    ({"normal_threshold": 0.0}, "normal_threshold"),
+    ({"normal_threshold": -0.1}, "normal_threshold"),
+    ({"sigma": -0.01}, "sigma"),
+    ({"method": "both"}, "method"),
+])
+def test_bad_surface_tension_input(sets, what):
+    with pytest.raises(InputError) as e:
+        prepare_case(LAPLACE, MPI.COMM_SELF, sets=sets)
+    assert what in str(e.value)
+
+
+def test_two_normal_models_and_missing_flow_are_refused():
+    from parsph import Scene, Sphere, materials
+    from parsph.physics import build_terms
+
+    liquid = materials.Constant("l", rho=1000, eta=0.01, sigma=0.01)
+    for physics, what in ((["flow", "young_laplace", "csf"], "one normal surface-tension"),
+                          (["young_laplace"], "'flow' declared with 'young_laplace'")):
+        s = Scene("x", physics=physics, dx=0.1, end_time=1.0)
+        s.add("d", Sphere((0, 0, 0), 0.5), species="liquid", material=liquid)
+        with pytest.raises(InputError) as e:
+            terms = build_terms(s)
+            for t in terms:
+                t.check(s, s.generate())
+        assert what in str(e.value)
+    # a liquid without sigma
+    s = Scene("x", physics=["flow", "csf"], dx=0.1, end_time=1.0)
+    s.add("d", Sphere((0, 0, 0), 0.5), species="liquid",
+          material=materials.Constant("l", rho=1000, eta=0.01))
+    with pytest.raises(InputError) as e:
+        build_terms(s)
+    assert "sigma" in str(e.value)
+
+
+def test_undeclared_surface_tension_costs_nothing(tmp_path):
+    """A flow scene without surface tension allocates no normal or curvature field, registers
+    no interface term (p_ext is never touched) and has no surface-tension timer or report; the
+    Laplace drop has them."""
+    fields = set(st.YoungLaplace.fields) | set(st.CSF.fields)
+    hydro = prepare_case(HYDRO, MPI.COMM_SELF, sets={"dx": 0.1})
+    assert not fields & set(hydro.initial_particles(0, 1).fields)
+    flow = [t for t in hydro.terms if t.name == "flow"][0]
+    assert flow.interface_terms == []
+    s = run_case(HYDRO, MPI.COMM_SELF, out=str(tmp_path / "h"), sets={"dx": 0.1}, max_steps=2)
+    assert not {"young_laplace", "csf"} & (set(s["timers"][0]) | set(s["terms"]))
+    drop = prepare_case(LAPLACE, MPI.COMM_SELF, sets={"resolution": 4.0})
+    assert fields <= set(drop.initial_particles(0, 1).fields)
+    assert [t.name for t in [t for t in drop.terms if t.name == "flow"][0].interface_terms] \
+        == ["young_laplace"]
+
+
+def test_pairwise_strength_and_contact_angle():
+    """s_ll is positive (repulsive below R/3, attractive beyond, as the Kirkwood-Buff integral
+    of the cosine force is negative), scales as sigma dx^6 / R^5, and Young's relation for pair
+    forces gives s_ls = s_ll (1 + cos Theta)/2: 90 degrees -> s_ll/2, 0 -> s_ll, 180 -> 0."""
+    s1 = st.pairwise_strength(0.01, 1e-4, 4e-4)
+    assert s1 > 0
+    assert st.pairwise_strength(0.02, 1e-4, 4e-4) == pytest.approx(2 * s1)
+    assert st.pairwise_strength(0.01, 2e-4, 8e-4) == pytest.approx(2 * s1)   # 2^6 / 2^5
+    from parsph import Box, Scene, materials
+
+    liquid = materials.Constant("l", rho=1000, eta=0.01, sigma=0.01)
+    for theta, ratio in ((90.0, 0.5), (60.0, 0.75), (150.0, 0.5 * (1 - np.sqrt(3) / 2))):
+        scene = Scene("x", physics=["flow", "pairwise_tension"], dx=1e-4, h_over_dx=2.0,
+                      end_time=1.0, contact_angle=theta)
+        scene.add("d", Box((0, 0, 0), (1e-3,) * 3), species="liquid", material=liquid)
+        t = st.PairwiseTension(scene)
+        t.check(scene, None)
+        assert t.s_ls / t.s_ll == pytest.approx(ratio)
+
+
+@pytest.mark.parametrize("kw, what", [({"pairwise_range": 3.0}, "pairwise_range"),
+                                      ({"contact_angle": 180.0}, "contact_angle"),
+                                      ({"contact_angle": 0.0}, "contact_angle")])
+def test_bad_pairwise_input(kw, what):
+    from parsph import Box, Scene, materials
+
+    liquid = materials.Constant("l", rho=1000, eta=0.01, sigma=0.01)
+    scene = Scene("x", physics=["flow", "pairwise_tension"], dx=1e-4, end_time=1.0, **kw)
+    scene.add("d", Box((0, 0, 0), (1e-3,) * 3), species="liquid", material=liquid)
+    with pytest.raises(InputError) as e:
+        st.PairwiseTension(scene).check(scene, None)
+    assert what in str(e.value)
+
+
+def test_surface_tension_time_step_limit(tmp_path):
+    """Eq. 4.66's capillary limit sqrt(h^3 rho / (2 pi sigma)) is the surface terms' dt limit,
+    and for the Laplace drop (r0/dx = 4, h = 2.5 dx) it sets the run's step: 0.25 times it
+    (the viscous limit h^2 rho / (2 eta) is 2.5 times larger at this resolution)."""
+    import math
+
+    s = run_case(LAPLACE, MPI.COMM_SELF, out=str(tmp_path), sets={"resolution": 4.0},
+                 max_steps=1)
+    h = 2.5 * 1e-3 / 4.0
+    cap = math.sqrt(h ** 3 * 1000.0 / (2 * math.pi * 0.01))
+    assert h * h * 1000.0 / (2 * 0.01) > 2 * cap
+    assert s["sim_time"] == pytest.approx(0.25 * cap, rel=1e-12)

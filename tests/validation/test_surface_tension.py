@@ -1,0 +1,51 @@
+"""Validation of surface tension at small resolutions (thesis Secs. 6.1.2 and 6.2.3).
+
+The thesis's resolutions (up to 268,096 particles) run from ``benchmarks/`` and
+``python -m parsph study``; here the coarse ends, with bounds from what they measured
+(docs/surface_tension.md) plus a margin for the initial transient of a short run.
+"""
+import pytest
+from mpi4py import MPI
+
+from parsph.api import run_case
+from tests.helpers import ROOT
+
+LAPLACE = ROOT / "cases" / "validation" / "laplace_drop.py"
+OSC = ROOT / "cases" / "validation" / "drop_oscillation.py"
+
+
+@pytest.mark.parametrize("method, bound", [("young_laplace", 0.25), ("csf", 0.35)])
+def test_laplace_pressure_jump(tmp_path, method, bound):
+    """r0/dx = 8 for 0.05 s: the core pressure is 20 Pa within ``bound``.  At r0/dx = 10 and
+    0.1 s the errors were 13.6 % (YL; thesis 13.6 %) and see docs (CSF; thesis 18.0 %); a
+    coarser drop and a shorter run are worse, and a sign error in the curvature or the force
+    would give a negative pressure or an error near 100 %."""
+    s = run_case(LAPLACE, MPI.COMM_SELF, out=str(tmp_path),
+                 sets={"method": method, "resolution": 8.0, "end_time": 0.05})
+    err = s["errors"]["laplace_pressure"]
+    assert s["metrics"]["p_core_Pa"] > 0
+    assert err < bound, err
+    assert s["terms"]["flow"]["retries"] == 0
+
+
+def test_csf_drop_oscillation_frequency_and_damping(tmp_path):
+    """r0/dx = 8, 1.5 periods: the fitted frequency within 8 % of Eq. 6.60 (measured 3.4 %;
+    thesis 7.5 % at r0/dx = 20) and the damping within 25 % (measured 15.5 %; thesis 5.1 %)."""
+    s = run_case(OSC, MPI.COMM_SELF, out=str(tmp_path), sets={"resolution": 8.0})
+    e = s["errors"]
+    assert e["omega"] < 0.08, e
+    assert e["damping"] < 0.25, e
+    assert s["metrics"]["fit_rms_over_dx"] < 0.2      # the damped cosine describes the motion
+
+
+def test_pairwise_tension_oscillation_gives_its_calibrated_sigma(tmp_path):
+    """The pair forces' strength comes from the mean-field Kirkwood-Buff relation, which ignores
+    the lattice's discreteness and the truncated support at the surface: the p2 drop's frequency
+    (Eq. 6.60 solved for sigma) measured 0.58 sigma at r0/dx = 8 (docs/surface_tension.md).  The
+    bounds catch a calibration off by a factor of two or a force of the wrong sign (a repulsive
+    pair force does not oscillate back)."""
+    s = run_case(OSC, MPI.COMM_SELF, out=str(tmp_path),
+                 sets={"method": "pairwise_tension", "resolution": 8.0, "periods": 2.0})
+    ratio = s["metrics"]["sigma_from_omega"] / 0.01
+    assert 0.4 < ratio < 0.8, ratio
+    assert s["terms"]["flow"]["retries"] == 0
