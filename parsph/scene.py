@@ -179,7 +179,8 @@ class Scene:
     of wall time, 0 = off), ``checkpoint_keep`` (how many step checkpoints to keep),
     ``progress_every`` (seconds between progress lines).
     Decomposition: ``slab_axis`` (None = the longest axis), ``rebalance_threshold`` (0.10).
-    Flow (physics ``flow``): ``gravity`` (body force, default 0), ``free_surface_shepard``
+    Flow (physics ``flow``): ``gravity`` (body acceleration, default 0; three numbers or a
+    function of the time t returning three), ``free_surface_shepard``
     (0.95), ``max_retries`` (3, pressure solves retried with half the step), ``viscosity``
     ("4.38", or "4.41" for the numerical density at free surfaces), ``wall_pressure``
     ("hydrostatic": the wall rows of Eq. 4.68 with the body force, or "4.68" as printed),
@@ -210,7 +211,8 @@ class Scene:
     (Theta_inf^s of Eq. 6.43 in degrees; None = Theta_inf), ``pairwise_range`` (the pair
     force's range in units of h for ``pairwise_tension``, 2), ``marangoni_layer`` (the
     interfacial layer Marangoni forces act on: None = "mesh" with a laser, else "cone"; see
-    :mod:`parsph.physics.marangoni`).
+    :mod:`parsph.physics.marangoni`), ``marangoni_delta`` ("normalised": the surface delta
+    scaled by the layer's particles per area; "1/dx" as printed in Eq. 6.56).
     Time series: ``monitor`` (None, or a function ``(run) -> {name: number}`` evaluated on every
     rank after a step, as a case's ``report``; its rows go to ``<out>/monitor.csv`` and to
     ``run.monitor`` in the report) every ``monitor_every`` seconds of simulated time (0: every
@@ -225,7 +227,7 @@ class Scene:
                    "ambient_pressure", "ray_density", "laser_mesh_every", "laser_alpha",
                    "laser_optics", "ray_seed", "ray_radius", "laser_shepard", "laser_mesh_radius",
                    "normal_threshold", "contact_angle", "contact_angle_solid", "monitor_every",
-                   "pairwise_range", "marangoni_layer")
+                   "pairwise_range", "marangoni_layer", "marangoni_delta")
 
     def __init__(self, name, *, physics, dx, end_time, h_over_dx=1.2, cfl=0.25, dim=3,
                  domain=None, periodic=(), max_steps=None, output_every=None, output_fields=None,
@@ -239,7 +241,7 @@ class Scene:
                  laser_alpha=1.35, laser_mesh_select=None, laser_optics="clean", ray_seed=0,
                  ray_radius=None, laser_shepard=0.95, laser_mesh_radius=None,
                  normal_threshold=0.1, contact_angle=None, contact_angle_solid=None,
-                 pairwise_range=2.0, marangoni_layer=None,
+                 pairwise_range=2.0, marangoni_layer=None, marangoni_delta="normalised",
                  monitor=None, monitor_every=0.0, description=""):
         self.name = str(name)
         self.physics = list(physics)
@@ -260,7 +262,8 @@ class Scene:
         self.slab_axis = slab_axis
         self.rebalance_threshold = rebalance_threshold
         self.dt = dt
-        self.gravity = tuple(float(g) for g in gravity)
+        # a body acceleration [m/s^2]: three numbers, or a function of time t -> three numbers
+        self.gravity = gravity if callable(gravity) else tuple(float(g) for g in gravity)
         self.free_surface_shepard = free_surface_shepard
         self.max_retries = max_retries
         self.viscosity = viscosity
@@ -290,6 +293,7 @@ class Scene:
         self.contact_angle_solid = contact_angle_solid
         self.pairwise_range = pairwise_range
         self.marangoni_layer = marangoni_layer
+        self.marangoni_delta = marangoni_delta
         self.monitor = monitor
         self.monitor_every = monitor_every
         self.description = description

@@ -27,5 +27,6 @@ def build_terms(scene):
             term.attach(by_name)
     for term in terms:
         for b in scene.blocks:
-            b.material.check(term.material_properties, term.name, f"block '{b.name}'")
+            if term.material_species is None or b.species in term.material_species:
+                b.material.check(term.material_properties, term.name, f"block '{b.name}'")
     return terms

@@ -5,7 +5,8 @@ framework allocates only the fields of declared terms and refreshes only the gho
 term reads:
 
 * ``name``: the name a scene declares it by (``physics=["heat"]``).
-* ``material_properties``: properties every material of the scene must have for this term.
+* ``material_properties``: properties every material of the scene must have for this term
+  (only the materials of blocks whose species is in ``material_species``, when that is set).
 * ``fields``: ``{name: (dtype, components)}`` allocated when the term is declared.
 * ``reads``: fields whose *ghost* values the term's pair loops read (refreshed before
   :meth:`step`); ``writes``: fields it changes (their ghosts become stale afterwards).
@@ -58,6 +59,7 @@ class Context:
 class Term:
     name = "term"
     material_properties = ()
+    material_species = None   # None: every block's material; else species names, e.g. ("liquid",)
     fields = {}
     reads = ()
     writes = ()

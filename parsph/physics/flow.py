@@ -357,7 +357,9 @@ class IncompressibleFlow(Term):
 
     def __init__(self, scene):
         super().__init__(scene)
-        self.g = np.asarray(getattr(scene, "gravity", (0.0, 0.0, 0.0)), float)
+        gravity = getattr(scene, "gravity", (0.0, 0.0, 0.0))
+        self.gravity_of_t = gravity if callable(gravity) else None
+        self.g = np.asarray(gravity(0.0) if callable(gravity) else gravity, float)
         self.thr = float(getattr(scene, "free_surface_shepard", 0.95))
         self.numerical_density = getattr(scene, "viscosity", "4.38") == "4.41"
         self.beta0 = lattice_beta(scene.h_over_dx, float(scene.dx), scene.dim)
@@ -406,7 +408,8 @@ class IncompressibleFlow(Term):
             raise InputError("free_surface_shepard", "a Shepard threshold between 0 and 1.5",
                              self.thr)
         if self.g.shape != (3,) or not np.all(np.isfinite(self.g)):
-            raise InputError("gravity", "three finite components", tuple(self.g))
+            raise InputError("gravity", "three finite components (or a function of t giving "
+                             "them)", tuple(np.ravel(self.g)))
         self._check_petsc_options()
 
     def _check_petsc_options(self):
@@ -457,6 +460,12 @@ class IncompressibleFlow(Term):
     def step(self, ctx, dt):
         if self.solver is None:
             self.solver = ctx.linear_solver("ppe_", self.PPE_DEFAULTS)
+        if self.gravity_of_t is not None:      # the body force of this step, at its start
+            g = np.asarray(self.gravity_of_t(ctx.time), float)
+            if g.shape != (3,) or not np.all(np.isfinite(g)):
+                raise SimulationError(f"gravity({ctx.time:g}) gave {g!r}: expected three "
+                                      "finite numbers")
+            self.g = g
         p = ctx.particles
         liquid = p.owned("species") == LIQUID
         p.owned("u0")[:] = p.owned("u")

@@ -233,6 +233,7 @@ class _Interface(Term):
     """A term that works at the free surface inside the flow step (see the module docstring)."""
 
     requires = ("flow",)
+    material_species = ("liquid", "fluid")   # walls and solids need no sigma
 
     def __init__(self, scene):
         super().__init__(scene)

@@ -24,8 +24,9 @@ Common to both branches (Eqs. 6.33-6.36, 6.38-6.41):
   The printed "- n^sf cos" gives the supplement angle: with n^sf pointing out of the solid
   (6.33) and Theta measured inside the liquid, Theta -> 0 is a film whose liquid-gas normal
   points away from the wall (+n^sf) and Theta -> 180 a ball whose normal at the contact point
-  points into the wall (-n^sf).  The sessile drop confirms it (docs/wetting.md): with the
-  printed sign a drop asked for 60 degrees takes about 120.
+  points into the wall (-n^sf).  The sessile drop confirms it (docs/wetting.md): asked for 60
+  degrees, the drop spreads through 60 with this sign; with the printed one it does not spread
+  and turns back past 90 (101 degrees at 50 ms at r0/dx = 8, rising towards 120).
 * the blend with the distance to the wall, n^slg = (f n^lg + (1 - f) n_inf)/|...| (6.38, 6.48)
   with f = clip(d^s / r_max, 0, 1) (6.39) and d^s = min_{b in s} (r_a - r_b) . n^sf - dx
   (6.40), so the first liquid layer on a plane wall takes n_inf and the layers r_max above it
@@ -45,7 +46,8 @@ Wetting branch, Theta_inf <= 90 degrees (Sec. 6.2.1.1):
   Liquid neighbours with a discarded normal and solid neighbours not selected are left out of
   the sum (summing their zero normals overestimates the curvature 2.5-3.3 fold).  L_a is the
   correction matrix over all neighbours (6.46), or over the liquid ones only (L^l, 6.9) where
-  S_a < 0.6 (Sec. 6.2.1.1).  The temporary solid normals do not count in S^n (6.29).
+  S_a < 0.6 (Sec. 6.2.1.1; only L changes, the selected solid neighbours stay in the sum).
+  The temporary solid normals do not count in S^n (6.29).
 
 Non-wetting branch, Theta_inf > 90 degrees (Sec. 6.2.1.2): the liquid-only normals n^lg,1 of
 Eqs. 6.4-6.6 (as plain CSF) are corrected at the contact line (6.47-6.50) and the curvature is
@@ -160,9 +162,9 @@ def wetting_curvature(x, vol, species, S, nhat, nmag, nsf, slg, tan, cos_s, sin_
     sum_{b in s, r_ab . n_a > 0, a in slg} V_b (n_a - n^s_inf,a) (x) grad W_ab, n^s_inf,a =
     t_a sin(Theta^s) + n^sf_a cos(Theta^s) (6.43, sign corrected), and L_a = M^-1 with M =
     sum_b V_b (x_b - x_a) (x) grad W_ab over all neighbours (6.46) or over the liquid ones
-    where S_a < ``s_switch`` (L^l, 6.9).  Writes ``kappa``, ``Sn`` (S^n of 6.29: liquid
-    neighbours with a kept normal, self included) and ``n_solid`` (how many temporary solid
-    normals a used)."""
+    where S_a < ``s_switch`` (L^l, 6.9; the selected solid neighbours still enter G).
+    Writes ``kappa``, ``Sn`` (S^n of 6.29: liquid neighbours with a kept normal, self
+    included) and ``n_solid`` (how many temporary solid normals a used)."""
     n = indptr.shape[0] - 1
     a = alpha(h, dim)
     w0 = w(0.0, h, a)
@@ -190,8 +192,6 @@ def wetting_curvature(x, vol, species, S, nhat, nmag, nsf, slg, tan, cos_s, sin_
                 sn += vol[j] * w(r, h, a)
             if r == 0.0:
                 continue
-            if not liquid_j and not all_l:
-                continue
             c = vol[j] * dw(r, h, a) / r
             g = (c * d0, c * d1, c * d2)                      # V_b grad W_ab
             d = (d0, d1, d2)
@@ -205,9 +205,11 @@ def wetting_curvature(x, vol, species, S, nhat, nmag, nsf, slg, tan, cos_s, sin_
                 use = True                                    # (6.43): liquid side of the plane
                 e = e_s
                 cnt += 1
+            in_l = liquid_j or all_l                          # L (6.46) or L^l (6.9)
             for r_ in range(3):
                 for s_ in range(3):
-                    M[r_, s_] -= d[r_] * g[s_]                # (6.46) / (6.9)
+                    if in_l:
+                        M[r_, s_] -= d[r_] * g[s_]
                     if use:
                         G[r_, s_] += e[r_] * g[s_]            # (6.44)
         L = np.empty((3, 3))

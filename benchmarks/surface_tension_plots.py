@@ -1,0 +1,162 @@
+"""Tables and plots of the surface-tension validation runs (docs/validation.md).
+
+Reads the results folders of runs of the Chapter 6 cases (each with ``summary.json`` and
+``monitor_steps.csv``; a ``python -m parsph study`` folder holds one per setting) and writes,
+into ``--out`` (default docs/figures):
+
+* ``laplace_error.png``: the Laplace-jump error against particles and wall time, YL and CSF,
+  with the thesis's points;
+* ``drop_oscillation.png``: the half axis against time with the fitted damped cosine;
+* ``plateau_rayleigh.png``: the smallest and largest filament radius against t/t_c;
+* ``relaxation.png``: farthest particle over r_eq and kinetic energy against time (cube,
+  coalescence);
+
+and prints one markdown table per case (resolution, particles, steps, wall time, steal,
+errors, key metrics).
+
+    python benchmarks/surface_tension_plots.py /tmp/study_laplace_csf /tmp/study_laplace_young_laplace ...
+"""
+import argparse
+import csv
+import glob
+import json
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+THESIS_LAPLACE = {  # particles -> relative error (Figs. 6.2b, 6.10b)
+    "young_laplace": ([4224, 268096], [0.136, 0.025]),
+    "csf": ([4224, 113104, 268096], [0.180, 0.008, 0.010]),
+}
+
+
+def runs(roots):
+    out = []
+    for root in roots:
+        for path in sorted(glob.glob(os.path.join(root, "**", "summary.json"), recursive=True)):
+            with open(path) as f:
+                s = json.load(f)
+            s["_dir"] = os.path.dirname(path)
+            mon = os.path.join(s["_dir"], "monitor_steps.csv")
+            s["_monitor"] = []
+            if os.path.exists(mon):
+                with open(mon, newline="") as f:
+                    s["_monitor"] = [{k: float(v) if v not in ("", "nan") else np.nan
+                                      for k, v in r.items()} for r in csv.DictReader(f)]
+            out.append(s)
+    return out
+
+
+def table(rows, keys):
+    head = ["case", "parameters", "particles", "steps", "wall s", "steal %"] + keys
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for s in rows:
+        params = ", ".join(f"{k}={v}" for k, v in sorted(s.get("parameters", {}).items())
+                           if k in ("method", "resolution", "L_over_dx", "r0_over_dx", "psi",
+                                    "drops", "contact_angle"))
+        vals = []
+        for k in keys:
+            v = s.get("errors", {}).get(k, s.get("metrics", {}).get(k))
+            vals.append("-" if v is None else (f"{v:.4g}" if isinstance(v, float) else str(v)))
+        steal = s.get("steal_percent")
+        lines.append("| " + " | ".join([s["case"], params, str(s["particles"]), str(s["steps"]),
+                                        f"{s['wall_time_s']:.0f}",
+                                        "-" if steal is None else f"{steal:.1f}"] + vals) + " |")
+    return "\n".join(lines)
+
+
+def plot_laplace(rows, out):
+    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
+    for method, marker in (("young_laplace", "o"), ("csf", "s")):
+        sel = sorted([s for s in rows if s["case"].endswith(method)], key=lambda s: s["particles"])
+        if not sel:
+            continue
+        n = [s["particles"] for s in sel]
+        e = [100 * s["errors"]["laplace_pressure"] for s in sel]
+        w = [s["wall_time_s"] for s in sel]
+        a.loglog(n, e, marker + "-", label=f"parsph {method}")
+        b.loglog(w, e, marker + "-", label=f"parsph {method}")
+        tn, te = THESIS_LAPLACE[method]
+        a.loglog(tn, [100 * v for v in te], marker + "--", mfc="none", label=f"thesis {method}")
+    a.set_xlabel("particles")
+    a.set_ylabel("error of the Laplace jump [%]")
+    b.set_xlabel("wall time, one rank [s]")
+    for ax in (a, b):
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "laplace_error.png"), dpi=110)
+
+
+def plot_series(rows, out, name, x_of, ys, ylabels, xlabel):
+    fig, axes = plt.subplots(1, len(ys), figsize=(5 * len(ys), 4))
+    axes = np.atleast_1d(axes)
+    for s in rows:
+        m = s["_monitor"]
+        if not m:
+            continue
+        label = ", ".join(f"{k}={v}" for k, v in sorted(s.get("parameters", {}).items())
+                          if k in ("method", "resolution", "psi", "drops"))
+        t = np.array([x_of(s, r) for r in m])
+        for ax, y in zip(axes, ys):
+            ax.plot(t, [r[y] for r in m], label=label)
+    for ax, yl in zip(axes, ylabels):
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel(yl)
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, name), dpi=110)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("roots", nargs="+")
+    ap.add_argument("--out", default=os.path.join("docs", "figures"))
+    args = ap.parse_args(argv)
+    rows = runs(args.roots)
+    os.makedirs(args.out, exist_ok=True)
+    groups = {}
+    for s in rows:
+        key = s["case"].split("_psi")[0]
+        key = "laplace_drop" if key.startswith("laplace_drop") else key
+        key = "drop_oscillation" if key.startswith("drop_oscillation") else key
+        groups.setdefault(key, []).append(s)
+    keys = {"laplace_drop": ["laplace_pressure", "p_core_Pa", "shell_minus_core_rel", "p_std_inner_rel"],
+            "drop_oscillation": ["omega", "damping", "period", "omega_fit", "lambda_fit"],
+            "plateau_rayleigh": ["tear_off_t_over_tc", "tear_off_vs_thesis", "r_max_end_over_r0"],
+            "cube_relaxation": ["sphericity", "farthest_over_req", "kinetic_end_over_max",
+                                "mirror_asymmetry_over_dx"],
+            "coalescence": ["sphericity", "farthest_over_req", "aspect_ratio", "kinetic_end_over_max",
+                            "mirror_asymmetry_over_dx"],
+            "pinning": ["outcome", "passed", "centre_beyond_edge_over_r0", "kinetic_max_J"]}
+    for name, sel in groups.items():
+        print(f"\n### {name}\n")
+        print(table(sel, keys.get(name, list(sel[0].get("errors", {})))))
+    if "laplace_drop" in groups:
+        plot_laplace(groups["laplace_drop"], args.out)
+    if "drop_oscillation" in groups:
+        plot_series(groups["drop_oscillation"], args.out, "drop_oscillation.png",
+                    lambda s, r: r["time"], ["half_x", "half_y"], ["half axis x [m]", "half axis y [m]"],
+                    "t [s]")
+    if "plateau_rayleigh" in groups:
+        plot_series(groups["plateau_rayleigh"], args.out, "plateau_rayleigh.png",
+                    lambda s, r: r["time"] / s["metrics"]["t_c_s"], ["r_min_over_r0", "r_max_over_r0"],
+                    ["smallest radius / r0", "largest radius / r0"], "t / t_c")
+    rel = groups.get("cube_relaxation", []) + groups.get("coalescence", [])
+    if rel:
+        plot_series(rel, args.out, "relaxation.png", lambda s, r: r["time"],
+                    ["farthest_over_req", "kinetic_J"], ["farthest particle / r_eq", "kinetic energy [J]"],
+                    "t [s]")
+    if "pinning" in groups:
+        plot_series(groups["pinning"], args.out, "pinning.png", lambda s, r: r["time"],
+                    ["centre_beyond_edge_over_r0", "kinetic_J"],
+                    ["centre of mass beyond the edge / r0", "kinetic energy [J]"], "t [s]")
+
+
+if __name__ == "__main__":
+    main()

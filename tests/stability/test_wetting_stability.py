@@ -1,0 +1,63 @@
+"""Hard cases for ``wetting`` (cases/validation/sessile_drop.py) at r0/dx = 6, 20 ms (about 75
+steps, 4-5 capillary-wave periods of the drop's support): a thin film (Theta_inf = 15
+degrees, the wetting branch; its equilibrium height 0.28 r0 is below the kernel radius
+r_max = 0.83 r0, the case the 0.995 guard of Sec. 6.2.1.1 is for) and a non-wetting drop
+(150 degrees, the branch of Sec. 6.2.1.2 where the thesis reports its largest error).
+
+They must stay sound: every pressure solve converged without a retry, no NaN, no particle
+lost or ejected (none farther from the drop's axis and the wall than the equilibrium base
+radius plus 2 r_max), the kinetic energy a small fraction of the surface energy scale
+sigma pi r0^2 (3.1e-8 J), the liquid's volume kept (the particle count, and the Shepard sum
+of the particles with full support within 2 % of the lattice value).
+At r0/dx = 6 no particle of the 150-degree drop has full support, so its volume check is
+the particle count alone.  Measured (loaded 2-core VM, one rank, 76 steps each): 15 degrees
+93-145 s, 150 degrees 42-44 s; see the comments at the asserts.
+"""
+import csv
+import math
+
+import numpy as np
+import pytest
+from mpi4py import MPI
+
+from parsph.api import run_case
+from tests.helpers import ROOT
+
+CASE = ROOT / "cases" / "validation" / "sessile_drop.py"
+
+
+@pytest.fixture
+def pc_reuse():
+    """Keep the pressure preconditioner for up to 10 solves (-ppe_pc_refresh 10, docs/flow.md):
+    3-4 BiCGSTAB iterations a step, and the AMG build is most of the step's cost here."""
+    from parsph.solvers.options import petsc
+
+    opts = petsc().Options()
+    had = opts.hasName("ppe_pc_refresh")
+    if not had:
+        opts["ppe_pc_refresh"] = "10"
+    yield
+    if not had:
+        opts.delValue("ppe_pc_refresh")
+SURFACE_ENERGY = 0.01 * math.pi * 1e-3 ** 2      # sigma pi r0^2 [J]
+
+
+@pytest.mark.parametrize("angle", [15.0, 150.0])
+def test_wetting_stays_sound(tmp_path, angle, pc_reuse):
+    out = tmp_path / f"w{int(angle)}"
+    s = run_case(CASE, MPI.COMM_SELF, out=str(out),
+                 sets={"contact_angle": angle, "r0_over_dx": 6.0, "end_time": 0.02,
+                       "samples": 10})
+    m, st = s["metrics"], s["terms"]["flow"]
+    assert s["status"] == "completed" and s["sim_time"] == pytest.approx(0.02)
+    assert st["retries"] == 0 and st["solves"] == s["steps"]
+    with open(out / "flow_steps.csv") as f:
+        reasons = [float(row["converged_reason"]) for row in csv.DictReader(f)]
+    assert len(reasons) == s["steps"] and min(reasons) > 0       # KSP converged every step
+    assert all(v is not None and np.isfinite(v) for v in m.values())   # no NaN anywhere
+    assert m["liquid_particles"] == 456 == s["particles_by_species"]["liquid"]   # none lost
+    bound = m["B_exact_over_r0"] + 2 * 5 / 6.0                   # B + 2 r_max, in r0
+    assert m["farthest_over_r0"] < bound          # measured 1.34 (15) and 1.01 (150)
+    assert m["E_kin_max"] < 0.05 * SURFACE_ENERGY  # measured 1.2 % and 1.5 %
+    assert abs(m["bulk_compression_mean"]) < 0.02  # measured 0.016 (15), none full (150)
+    assert s["terms"]["wetting"]["contact_line_max"] > 0

@@ -1,0 +1,67 @@
+"""Sessile drops (cases/validation/sessile_drop.py, thesis Sec. 6.2.3.3): the contact angle
+measured from the drop's height and base radius (Eqs. 6.63, 6.64) against Theta_inf, on the
+wetting (60 degrees, Theta^s = 65) and the non-wetting branch (120 degrees), and the sign of
+Eq. 6.37 (docs/wetting.md).
+
+At r0/dx = 6 to t = 50 ms (188 steps, 85-110 s each on a loaded 2-core VM, one rank). This
+resolution is far below the thesis's 20: the kernel radius r_max = 5 dx is 0.83 r0, so the apex
+of a 60-degree drop (0.74 r0 high) lies within r_max of the wall and joins the contact-line set
+(6.41): the wetting branch overspreads a little, and the non-wetting branch's base lifts by
+about half a spacing (0.6 dx). Measured: 60 -> 53.5 degrees (the drop crosses 60 at about 15
+ms), 120 -> 101.8, and with the printed sign of Eq. 6.37 a 60-degree drop stays at 72.5 (it does
+not spread; at r0/dx = 8 it turns back past 90 to 101 at 50 ms). The bounds leave room for the
+measurement's one-particle steps (about 3 degrees at this resolution), not for the wrong branch
+or the wrong sign. The thesis reports 0.8-4.4 % at r0/dx = 20 (Fig. 6.17); docs/wetting.md has
+the resolution study.
+"""
+import pytest
+from mpi4py import MPI
+
+from parsph.api import run_case
+from tests.helpers import ROOT
+
+CASE = ROOT / "cases" / "validation" / "sessile_drop.py"
+SETS = {"r0_over_dx": 6.0, "end_time": 0.05, "samples": 10}
+
+
+@pytest.fixture
+def pc_reuse():
+    """-ppe_pc_refresh 10: the AMG build is most of a step's cost at 3-4 iterations a solve."""
+    from parsph.solvers.options import petsc
+
+    opts = petsc().Options()
+    had = opts.hasName("ppe_pc_refresh")
+    if not had:
+        opts["ppe_pc_refresh"] = "10"
+    yield
+    if not had:
+        opts.delValue("ppe_pc_refresh")
+
+
+def _angle(tmp_path, angle, **extra):
+    s = run_case(CASE, MPI.COMM_SELF, out=str(tmp_path / f"a{int(angle)}"),
+                 sets=dict(SETS, contact_angle=angle, **extra))
+    assert s["status"] == "completed" and s["terms"]["flow"]["retries"] == 0
+    assert s["metrics"]["liquid_particles"] == 456
+    return s["metrics"]
+
+
+def test_wetting_60(tmp_path, pc_reuse):
+    m = _angle(tmp_path, 60.0)
+    assert m["theta_solid_deg"] == 65.0                   # Table 6.1
+    assert abs(m["theta_deg"] - 60.0) < 12.0              # measured 53.5
+    assert m["E_kin_end"] < 0.1 * m["E_kin_max"]          # settling: measured 1.8 %
+
+
+def test_non_wetting_120(tmp_path, pc_reuse):
+    m = _angle(tmp_path, 120.0)
+    assert 90.0 < m["theta_deg"] < 135.0                  # measured 101.8
+    assert m["base_over_dx"] < 1.0                        # lifted by 0.64 dx, not gone
+
+
+def test_printed_sign_does_not_wet(tmp_path, pc_reuse):
+    """Eq. 6.37 as printed (- n^sf cos Theta) asks for the supplement: the 60-degree drop does
+    not spread (measured 72.5 degrees at 50 ms against 53.5 with the corrected sign; the
+    bound lies between them)."""
+    m = _angle(tmp_path, 60.0, printed_sign=True)
+    assert m["theta_deg"] > 64.0
