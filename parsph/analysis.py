@@ -69,3 +69,19 @@ def out_of_cylinder(run, radius, axis=0, species="liquid"):
     x = run.x(species)
     other = [k for k in range(3) if k != axis]
     return int(run.sum(int(np.sum(np.linalg.norm(x[:, other], axis=1) > radius))))
+
+
+def spacing(run, dx, species="liquid"):
+    """(mean, smallest) distance of a particle to its nearest neighbour over dx, among each
+    rank's own ``species`` particles (a pair split by a subdomain cut is not seen): 1 on the
+    initial lattice; clumping (pairing) shows as values well below 1."""
+    from scipy.spatial import cKDTree
+
+    x = run.x(species)
+    if len(x) > 1:
+        d, _ = cKDTree(x).query(x, k=2)
+        s, m, k = float(d[:, 1].sum()), float(d[:, 1].min()), len(x)
+    else:
+        s, m, k = 0.0, np.inf, 0
+    n = max(run.sum(k), 1)
+    return run.sum(s) / n / dx, run.min(m) / dx

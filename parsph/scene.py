@@ -212,7 +212,9 @@ class Scene:
     force's range in units of h for ``pairwise_tension``, 2), ``marangoni_layer`` (the
     interfacial layer Marangoni forces act on: None = "mesh" with a laser, else "cone"; see
     :mod:`parsph.physics.marangoni`), ``marangoni_delta`` ("normalised": the surface delta
-    scaled by the layer's particles per area; "1/dx" as printed in Eq. 6.56).
+    scaled by the layer's particles per area; "1/dx" as printed in Eq. 6.56),
+    ``shepard_scaling`` (the (1 + 1/S) of Eqs. 6.15 and 6.28, True by default; False: 2 as in
+    Eqs. 6.2 and 6.27).
     Time series: ``monitor`` (None, or a function ``(run) -> {name: number}`` evaluated on every
     rank after a step, as a case's ``report``; its rows go to ``<out>/monitor.csv`` and to
     ``run.monitor`` in the report) every ``monitor_every`` seconds of simulated time (0: every
@@ -227,7 +229,7 @@ class Scene:
                    "ambient_pressure", "ray_density", "laser_mesh_every", "laser_alpha",
                    "laser_optics", "ray_seed", "ray_radius", "laser_shepard", "laser_mesh_radius",
                    "normal_threshold", "contact_angle", "contact_angle_solid", "monitor_every",
-                   "pairwise_range", "marangoni_layer", "marangoni_delta")
+                   "pairwise_range", "marangoni_layer", "marangoni_delta", "shepard_scaling")
 
     def __init__(self, name, *, physics, dx, end_time, h_over_dx=1.2, cfl=0.25, dim=3,
                  domain=None, periodic=(), max_steps=None, output_every=None, output_fields=None,
@@ -242,6 +244,7 @@ class Scene:
                  ray_radius=None, laser_shepard=0.95, laser_mesh_radius=None,
                  normal_threshold=0.1, contact_angle=None, contact_angle_solid=None,
                  pairwise_range=2.0, marangoni_layer=None, marangoni_delta="normalised",
+                 shepard_scaling=None,
                  monitor=None, monitor_every=0.0, description=""):
         self.name = str(name)
         self.physics = list(physics)
@@ -294,6 +297,7 @@ class Scene:
         self.pairwise_range = pairwise_range
         self.marangoni_layer = marangoni_layer
         self.marangoni_delta = marangoni_delta
+        self.shepard_scaling = shepard_scaling
         self.monitor = monitor
         self.monitor_every = monitor_every
         self.description = description

@@ -97,6 +97,7 @@ def build(p):
         ke = np.array([r["kinetic_J"] for r in rows])
         far = analysis.farthest(run, c) / r_eq
         comp = bulk_compression(run, hdx)
+        gap = analysis.spacing(run, dx)
         return {"metrics": {"farthest_over_req": far, "farthest_start": rows[0]["farthest_over_req"],
                             "aspect_ratio": float(np.max(lo + hi) / np.min(lo + hi)),
                             "mirror_asymmetry_over_dx": float(np.max(np.abs(hi - lo))) / dx,
@@ -106,7 +107,8 @@ def build(p):
                             "ejected": analysis.out_of(run, c, 2 * r_eq),
                             "liquid_particles": run.count("liquid"),
                             "max_speed": analysis.max_speed(run), "r_eq": r_eq,
-                            "bulk_compression_mean": comp[0], "bulk_compression_max": comp[1]},
+                            "bulk_compression_mean": comp[0], "bulk_compression_max": comp[1],
+                   "spacing_mean_over_dx": gap[0], "spacing_min_over_dx": gap[1]},
                 "reference": "a sphere at rest of radius r_eq = %.4g m (volume conserved)" % r_eq,
                 "errors": {"sphericity": abs(far - lattice) / lattice}}
 

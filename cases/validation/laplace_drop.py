@@ -21,7 +21,7 @@ import math
 
 import numpy as np
 
-from parsph import Scene, Sphere, materials
+from parsph import Scene, Sphere, analysis, materials
 
 PARAMETERS = dict(
     method="young_laplace",      # or "csf"
@@ -33,6 +33,8 @@ PARAMETERS = dict(
     end_time=0.1,                # the pressure of an incompressible drop at rest is set at once;
     cfl=0.25,                    # the thesis ran 1 s (its figures average 0.8-1.0 s)
     samples=20,                  # monitor samples over the run
+    shepard_scaling=None,        # the (1 + 1/S) of Eqs. 6.15/6.28 (True, the default) or 2
+                                 # (Eqs. 6.2/6.27, False)
 )
 
 STUDY = {"resolution": [10.0, 15.0]}
@@ -63,6 +65,7 @@ def build(p):
                   cfl=p.cfl, end_time=p.end_time, output_every=p.end_time / 4,
                   viscosity="4.41" if p.method == "young_laplace" else "4.38",
                   normal_threshold=eps, domain=((-R, -R, -R), (R, R, R)),
+                  shepard_scaling=p.shepard_scaling,
                   monitor_every=p.end_time / p.samples)
     scene.add("drop", Sphere((0, 0, 0), p.r0), species="liquid", material=liquid)
     dp_exact = 2.0 * p.sigma / p.r0                                               # (6.2)
@@ -93,10 +96,13 @@ def build(p):
         u = run.field("u", "liquid")
         speed = run.max(np.max(np.linalg.norm(u, axis=1)) if len(u) else 0.0)
         err = abs(p_core - dp_exact) / dp_exact
+        gap = analysis.spacing(run, dx)
         return {"metrics": {"p_core_Pa": p_core, "p_shell_Pa": p_shell,
                             "shell_minus_core_rel": (p_shell - p_core) / dp_exact,
                             "p_std_inner_rel": std / dp_exact, "max_speed": speed,
                             "centre_shift_over_dx": float(np.linalg.norm(c)) / dx,
+                            "spacing_mean_over_dx": gap[0], "spacing_min_over_dx": gap[1],
+                            "farthest_over_r0": analysis.farthest(run, c) / p.r0,
                             "samples_averaged": len(late), "h_over_dx": hdx,
                             "normal_threshold": eps, "eta": eta},
                 "reference": "Young-Laplace jump 2 sigma / r0 = %.4g Pa (Eq. 6.2)" % dp_exact,

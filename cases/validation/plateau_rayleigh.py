@@ -76,6 +76,7 @@ def build(p):
         t_off = float(t[torn[0]]) if len(torn) else float("nan")
         c = analysis.centroid(run)
         comp = bulk_compression(run, hdx)
+        gap = analysis.spacing(run, dx)
         metrics = {"tear_off_t_over_tc": t_off, "torn": int(len(torn) > 0),
                    "r_min_end_over_r0": float(rmin[-1]),
                    "r_max_end_over_r0": rows[-1]["r_max_over_r0"],
@@ -84,7 +85,8 @@ def build(p):
                    "ejected_radially": analysis.out_of_cylinder(run, 3 * r0),
                    "centre_drift_yz_over_dx": float(np.linalg.norm(c[1:])) / dx,
                    "kinetic_max_J": max(row["kinetic_J"] for row in rows),
-                   "bulk_compression_mean": comp[0], "bulk_compression_max": comp[1]}
+                   "bulk_compression_mean": comp[0], "bulk_compression_max": comp[1],
+                   "spacing_mean_over_dx": gap[0], "spacing_min_over_dx": gap[1]}
         errors = {}
         if np.isfinite(t_off):
             errors = {"tear_off_vs_thesis": abs(t_off - THESIS_TEAR_OFF) / THESIS_TEAR_OFF,

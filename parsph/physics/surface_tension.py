@@ -234,6 +234,7 @@ class _Interface(Term):
 
     requires = ("flow",)
     material_species = ("liquid", "fluid")   # walls and solids need no sigma
+    SHEPARD_SCALING = True   # the (1 + 1/S) factor of Eqs. 6.15 / 6.28 (scene: shepard_scaling)
 
     def __init__(self, scene):
         super().__init__(scene)
@@ -247,6 +248,8 @@ class _Interface(Term):
             raise InputError("normal_threshold", "epsilon_n > 0 in units of 1/h (Eqs. 6.5, 6.29; "
                              "the thesis uses 0.1-0.3)", eps)
         self.eps = self.eps_h / scene.h
+        scaling = getattr(scene, "shepard_scaling", None)
+        self.shepard_scaling = self.SHEPARD_SCALING if scaling is None else bool(scaling)
         self.stats = {"calls": 0, "time_s": 0.0, "surface_max": 0, "kept_normals_max": 0}
 
     def attach(self, terms):
@@ -313,6 +316,8 @@ class YoungLaplace(_Interface):
 
     name = "young_laplace"
     material_properties = ("sigma",)
+    # Eq. 6.15's (1 + 1/S^l) is kept by default: without it (2 sigma kappa, scene
+    # shepard_scaling=False) a cube's corners do not come in (docs/surface_tension.md).
     fields = {"n_raw": (np.float64, 3), "n_hat": (np.float64, 3), "n_mag": (np.float64, 1),
               "curvature": (np.float64, 1), "shepard_n": (np.float64, 1)}
     output = ("curvature", "n_hat", "p_ext")
@@ -327,7 +332,10 @@ class YoungLaplace(_Interface):
         kappa = p.owned("curvature")
         surface = (p.owned("species") == LIQUID) & (S <= self.flow.thr)
         sig = self.sigma(p)
-        dp = sig * kappa * (1.0 + 1.0 / np.where(Sl > 0, Sl, 1.0))                  # (6.15)
+        if self.shepard_scaling:
+            dp = sig * kappa * (1.0 + 1.0 / np.where(Sl > 0, Sl, 1.0))              # (6.15)
+        else:
+            dp = 2.0 * sig * kappa                                                  # (6.2)
         p.owned("p_ext")[surface] += dp[surface]                                     # (6.16)
         self._record(ctx, t0, surface.sum(), (nmag[:n] > 0).sum())
 
@@ -366,7 +374,8 @@ class CSF(_Interface):
         sig = self.sigma(p)
         rho = p.owned("rho")
         f = np.zeros(n)
-        f[kept] = -(1.0 + 1.0 / Sn[kept]) * sig[kept] / rho[kept] * kappa[kept] * nmag[:n][kept]
+        scale = (1.0 + 1.0 / Sn[kept]) if self.shepard_scaling else 2.0              # (6.28) / (6.27)
+        f[kept] = -scale * sig[kept] / rho[kept] * kappa[kept] * nmag[:n][kept]
         acc += f[:, None] * nhat[:n]                                                  # (6.28)
         self._record(ctx, t0, kept.sum(), kept.sum())
 

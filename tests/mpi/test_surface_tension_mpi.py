@@ -32,3 +32,31 @@ def test_surface_tension_one_vs_two_ranks(shared_tmp, method):
     assert np.abs(k1 - k2).max() < 1e-6 * np.abs(k1).max()
     assert np.abs(p1 - p2).max() < 1e-6 * np.abs(p1).max()
     assert np.abs(u1 - u2).max() < 1e-6 * np.abs(u1).max()
+
+
+SESSILE = ROOT / "cases" / "validation" / "sessile_drop.py"
+CAVITY = ROOT / "cases" / "validation" / "marangoni_cavity.py"
+
+
+@pytest.mark.mpi(min_size=2)
+@pytest.mark.timeout(300, method="thread")
+@pytest.mark.parametrize("case, sets, fields", [
+    (SESSILE, {"r0_over_dx": 5.0, "contact_angle": 60.0}, ("curvature", "n_sf")),
+    (SESSILE, {"r0_over_dx": 5.0, "contact_angle": 120.0}, ("curvature", "n_sf")),
+    (CAVITY, {"L_over_dx": 24.0, "ny": 8}, ("f_marangoni", "T")),
+], ids=["wetting_60", "wetting_120", "marangoni"])
+def test_wetting_and_marangoni_one_vs_two_ranks(shared_tmp, case, sets, fields):
+    """Wetting (solid normals, the contact-line set, temporary solid normals: more ghost fields)
+    and Marangoni (T's ghosts, the one-layer selection) for 6 steps on one and two ranks:
+    velocities and the term's fields agree to the solver's tolerance."""
+    tmp = shared_tmp / (case.stem + "_" + "_".join(f"{k}{v:g}" for k, v in sets.items()))
+    _, s2 = one_and_two(case, tmp, sets, max_steps=6)
+    if MPI.COMM_WORLD.rank != 0:
+        return
+    assert min(s2["decomposition"]["owned"]) > 0
+    one = by_gid(latest(tmp, "one"), "u", *fields)
+    two = by_gid(latest(tmp, "two"), "u", *fields)
+    for name, a, b in zip(("u",) + fields, one, two):
+        scale = np.abs(a).max()
+        assert scale > 0, name                       # not a trivial comparison
+        assert np.abs(a - b).max() < 1e-6 * scale, name
