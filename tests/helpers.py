@@ -3,6 +3,7 @@ from pathlib import Path
 
 import h5py
 import numpy as np
+import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 HEAT_CUBE = ROOT / "cases" / "validation" / "heat_cube.py"
@@ -43,3 +44,19 @@ def one_and_two(case, tmp, sets=None, end_time=None, max_steps=None):
 def latest(tmp, which):
     """The last checkpoint of the ``one`` or ``two`` run of :func:`one_and_two`."""
     return tmp / which / "checkpoints" / "latest.h5"
+
+
+@pytest.fixture
+def pc_reuse():
+    """Keep the pressure preconditioner for up to 10 solves (-ppe_pc_refresh 10, docs/flow.md)
+    during a test: 3-4 BiCGSTAB iterations a step, and the AMG build is most of a step's cost
+    in the small surface-tension scenes.  Import it into a test module to use it."""
+    from parsph.solvers.options import petsc
+
+    opts = petsc().Options()
+    had = opts.hasName("ppe_pc_refresh")
+    if not had:
+        opts["ppe_pc_refresh"] = "10"
+    yield
+    if not had:
+        opts.delValue("ppe_pc_refresh")

@@ -21,24 +21,11 @@ import pytest
 from mpi4py import MPI
 
 from parsph.api import run_case
-from tests.helpers import ROOT
+from tests.helpers import ROOT, pc_reuse  # noqa: F401 (a fixture)
 
 CASE = ROOT / "cases" / "validation" / "sessile_drop.py"
 
 
-@pytest.fixture
-def pc_reuse():
-    """Keep the pressure preconditioner for up to 10 solves (-ppe_pc_refresh 10, docs/flow.md):
-    3-4 BiCGSTAB iterations a step, and the AMG build is most of the step's cost here."""
-    from parsph.solvers.options import petsc
-
-    opts = petsc().Options()
-    had = opts.hasName("ppe_pc_refresh")
-    if not had:
-        opts["ppe_pc_refresh"] = "10"
-    yield
-    if not had:
-        opts.delValue("ppe_pc_refresh")
 SURFACE_ENERGY = 0.01 * math.pi * 1e-3 ** 2      # sigma pi r0^2 [J]
 
 

@@ -18,24 +18,10 @@ import pytest
 from mpi4py import MPI
 
 from parsph.api import run_case
-from tests.helpers import ROOT
+from tests.helpers import ROOT, pc_reuse  # noqa: F401 (a fixture)
 
 CASE = ROOT / "cases" / "validation" / "sessile_drop.py"
 SETS = {"r0_over_dx": 6.0, "end_time": 0.05, "samples": 10}
-
-
-@pytest.fixture
-def pc_reuse():
-    """-ppe_pc_refresh 10: the AMG build is most of a step's cost at 3-4 iterations a solve."""
-    from parsph.solvers.options import petsc
-
-    opts = petsc().Options()
-    had = opts.hasName("ppe_pc_refresh")
-    if not had:
-        opts["ppe_pc_refresh"] = "10"
-    yield
-    if not had:
-        opts.delValue("ppe_pc_refresh")
 
 
 def _angle(tmp_path, angle, **extra):
