@@ -32,10 +32,17 @@ def one_and_two(case, tmp, sets=None, end_time=None, max_steps=None):
 
     comm = MPI.COMM_WORLD
     s1 = None
+    failed = None
     if comm.rank == 0:
-        s1 = run_case(case, MPI.COMM_SELF, out=str(tmp / "one"), sets=sets, end_time=end_time,
-                      max_steps=max_steps)
-    comm.Barrier()
+        try:
+            s1 = run_case(case, MPI.COMM_SELF, out=str(tmp / "one"), sets=sets,
+                          end_time=end_time, max_steps=max_steps)
+        except BaseException as exc:   # tell the other ranks instead of leaving them waiting
+            failed = exc
+    if comm.bcast(failed is not None, root=0):
+        if failed is not None:
+            raise failed
+        raise RuntimeError("the one-rank run on rank 0 failed (see rank 0's report)")
     s2 = run_case(case, comm, out=str(tmp / "two"), sets=sets, end_time=end_time,
                   max_steps=max_steps)
     return s1, s2
