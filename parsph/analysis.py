@@ -52,7 +52,7 @@ def slice_radii(run, axis, lo, length, dx, width=None, species="liquid"):
     other = [k for k in range(3) if k != axis]
     r = np.zeros(nbin)
     if len(x):
-        k = np.clip(np.floor((x[:, axis] - lo) / width).astype(int) % nbin, 0, nbin - 1)
+        k = np.floor((x[:, axis] - lo) / width).astype(int) % nbin
         d = np.linalg.norm(x[:, other], axis=1)
         np.maximum.at(r, k, d + 0.5 * dx)
     return np.asarray(run.max(r), float)

@@ -8,6 +8,9 @@ they return values for the owned particles only.  ``h`` is the smoothing length 
 * :func:`shepard`             S_a = sum_b V_b W_ab, self term included           (Eq. 4.23)
 * :func:`shepard_interpolate` Phi_a = (1/S_a) sum_b V_b Phi_b W_ab                 (Eq. 4.24)
 * :func:`correction_matrix`   L_a of Eqs. 4.25-4.27
+* :func:`concentration_gradient` grad C_a = sum_b V_b grad W_ab over the neighbours a mode
+                              selects (all, liquid, or solid and wall): particle shifting's
+                              grad C and, negated, the interface normals of Eqs. 6.4, 6.31, 6.33
 * :func:`gradient`            grad Phi_a = sum_b V_b (Phi_b - Phi_a) L_a grad W_ab (Eqs. 4.13, 4.26;
                               the difference form with V_b = m_b/rho_b, which equals Eq. 4.13's
                               m_b/rho_a at uniform density and is what makes L exact)
@@ -72,6 +75,49 @@ def shepard_interpolate(x, vol, phi, indptr, indices, h, dim):
             acc += wij * phi[j]
         out[i] = acc / s
     return out
+
+
+# which neighbours concentration_gradient sums over
+NEIGHBOURS_LIQUID = 0   # species liquid only
+NEIGHBOURS_ALL = 1      # every neighbour
+NEIGHBOURS_SOLID = 2    # solid and wall particles
+
+
+@njit(inline="always")
+def counts(mode, species_j):
+    """Whether a neighbour of species ``species_j`` belongs to the set ``mode`` selects."""
+    if mode == NEIGHBOURS_LIQUID:
+        return species_j == 0
+    if mode == NEIGHBOURS_SOLID:
+        return species_j != 0
+    return True
+
+
+@njit(parallel=True)
+def concentration_gradient(x, vol, species, mode, liquid_only, indptr, indices, h, dim, out):
+    """grad C_a = sum_b V_b grad_a W_ab over the neighbours ``mode`` selects into ``out``
+    (owned rows); with ``liquid_only`` only liquid rows are computed (the others are zero)."""
+    n = indptr.shape[0] - 1
+    a = alpha(h, dim)
+    for i in prange(n):
+        g0 = 0.0
+        g1 = 0.0
+        g2 = 0.0
+        if not liquid_only or species[i] == 0:
+            for q in range(indptr[i], indptr[i + 1]):
+                j = indices[q]
+                if not counts(mode, species[j]):
+                    continue
+                d0, d1, d2, r = separation(x, i, j)
+                if r == 0.0:
+                    continue
+                c = vol[j] * dw(r, h, a) / r
+                g0 += c * d0
+                g1 += c * d1
+                g2 += c * d2
+        out[i, 0] = g0
+        out[i, 1] = g1
+        out[i, 2] = g2
 
 
 @njit

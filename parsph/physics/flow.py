@@ -51,7 +51,7 @@ import numpy as np
 
 from ..errors import InputError, SimulationError
 from ..jit import njit, prange
-from ..kernels.operators import f_ab
+from ..kernels.operators import NEIGHBOURS_ALL, concentration_gradient, f_ab
 from ..kernels.wendland import alpha, dw, separation, w
 from ..scene import SPECIES
 from ..solvers.csr import compact, merge_row
@@ -262,29 +262,6 @@ def pressure_accel(x, vol, rho, p, p_ext, species, S, thr, indptr, indices, h, d
             out[i, 0] += g * d0
             out[i, 1] += g * d1
             out[i, 2] += g * d2
-
-
-@njit(parallel=True)
-def concentration_gradient(x, vol, species, indptr, indices, h, dim, out):
-    """grad C_a = sum_b V_b grad_a W_ab over all neighbours (Lind et al. 2012)."""
-    n = indptr.shape[0] - 1
-    a = alpha(h, dim)
-    for i in prange(n):
-        g0 = 0.0
-        g1 = 0.0
-        g2 = 0.0
-        if species[i] == 0:
-            for p in range(indptr[i], indptr[i + 1]):
-                j = indices[p]
-                d0, d1, d2, r = separation(x, i, j)
-                if r > 0.0:
-                    c = vol[j] * dw(r, h, a) / r
-                    g0 += c * d0
-                    g1 += c * d1
-                    g2 += c * d2
-        out[i, 0] = g0
-        out[i, 1] = g1
-        out[i, 2] = g2
 
 
 def _lattice_q(h_over_dx):
@@ -560,8 +537,8 @@ class IncompressibleFlow(Term):
         ctx.refresh(["x"])
         n = p.n_own
         grad = np.empty((n, 3))
-        concentration_gradient(p["x"], p["vol"], p["species"], nb.indptr, nb.indices, ctx.h,
-                               ctx.dim, grad)
+        concentration_gradient(p["x"], p["vol"], p["species"], NEIGHBOURS_ALL, True, nb.indptr,
+                               nb.indices, ctx.h, ctx.dim, grad)
         u = p.owned("u")
         local = float(np.max(np.linalg.norm(u[liquid], axis=1))) if liquid.any() else 0.0
         umax = ctx.reduce.max(local)

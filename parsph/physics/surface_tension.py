@@ -37,53 +37,23 @@ import numpy as np
 
 from ..errors import InputError
 from ..jit import njit, prange
-from ..kernels.operators import _inv3
+from ..kernels.operators import (NEIGHBOURS_ALL, NEIGHBOURS_LIQUID,  # noqa: F401 (re-exported)
+                                 NEIGHBOURS_SOLID, _inv3, concentration_gradient)
+from ..kernels.operators import counts as _counts
 from ..kernels.wendland import alpha, dw, separation, w
 from ..scene import SPECIES
 from .base import Term
 
 LIQUID = SPECIES["liquid"]
 
-# which neighbours a normal sums over
-NEIGHBOURS_LIQUID = 0   # Eq. 6.4 (b in Omega^l)
-NEIGHBOURS_ALL = 1      # Eq. 6.31 (all b)
-NEIGHBOURS_SOLID = 2    # Eq. 6.33 (b in Omega^s)
 
 
-@njit(inline="always")
-def _counts(mode, species_j):
-    if mode == NEIGHBOURS_LIQUID:
-        return species_j == 0
-    if mode == NEIGHBOURS_SOLID:
-        return species_j != 0
-    return True
-
-
-@njit(parallel=True)
 def raw_normals(x, vol, species, mode, liquid_only, indptr, indices, h, dim, out):
-    """n_a = -sum_b V_b grad W_ab over the neighbours ``mode`` selects (Eqs. 6.4, 6.31, 6.33);
-    with ``liquid_only`` only liquid rows are computed (the others are zero)."""
-    n = indptr.shape[0] - 1
-    a = alpha(h, dim)
-    for i in prange(n):
-        g0 = 0.0
-        g1 = 0.0
-        g2 = 0.0
-        if not liquid_only or species[i] == 0:
-            for q in range(indptr[i], indptr[i + 1]):
-                j = indices[q]
-                if not _counts(mode, species[j]):
-                    continue
-                d0, d1, d2, r = separation(x, i, j)
-                if r == 0.0:
-                    continue
-                c = -vol[j] * dw(r, h, a) / r
-                g0 += c * d0
-                g1 += c * d1
-                g2 += c * d2
-        out[i, 0] = g0
-        out[i, 1] = g1
-        out[i, 2] = g2
+    """n_a = -sum_b V_b grad W_ab over the neighbours ``mode`` selects (Eqs. 6.4, 6.31, 6.33):
+    the negated :func:`~parsph.kernels.operators.concentration_gradient`; with ``liquid_only``
+    only liquid rows are computed (the others are zero)."""
+    concentration_gradient(x, vol, species, mode, liquid_only, indptr, indices, h, dim, out)
+    np.negative(out, out=out)
 
 
 @njit(parallel=True)
