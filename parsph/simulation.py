@@ -556,9 +556,7 @@ class Simulation:
             row = {"step": self.step, "time": self.t}
             row.update({k: float(v) for k, v in (s.monitor(RunView(self)) or {}).items()})
             self.monitor_rows.append(row)
-            if s.monitor_every:
-                while self.next_monitor <= self.t * (1 + 1e-12):
-                    self.next_monitor += s.monitor_every
+            self._monitor_due_after(self.t)
             if self.rank == 0:
                 if "monitor" not in self.step_tables:
                     self.step_tables["monitor"] = StepTable(
@@ -580,10 +578,15 @@ class Simulation:
                 row = {"step": int(r["step"]), "time": float(r["time"])}
                 row.update({k: float(v) for k, v in r.items() if k not in ("step", "time", "dt")})
                 self.monitor_rows.append(row)
-        if self.monitor_rows and self.scene.monitor_every:
-            t_last = self.monitor_rows[-1]["time"]
-            while self.next_monitor <= t_last * (1 + 1e-12):
-                self.next_monitor += self.scene.monitor_every
+        if self.monitor_rows:
+            self._monitor_due_after(self.monitor_rows[-1]["time"])
+
+    def _monitor_due_after(self, t):
+        """Move the next monitor time past ``t`` on the ``monitor_every`` cadence (0: every step)."""
+        every = self.scene.monitor_every
+        if every:
+            while self.next_monitor <= t * (1 + 1e-12):
+                self.next_monitor += every
 
     def _record_step(self):
         if self.rank != 0:
