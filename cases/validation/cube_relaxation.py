@@ -43,16 +43,26 @@ def build(p):
     if int(p.drops) == 1:
         dx = p.L / p.resolution
         volume = p.L ** 3
-        half = 0.5 * p.L
         name = "cube_relaxation"
-        R = 1.2 * half * math.sqrt(3) + 2 * hdx * dx
-        domain = ((-R, -R, -R), (R, R, R))
+        R = 1.2 * (0.5 * p.L) * math.sqrt(3) + 2 * hdx * dx
+        # the lattice sites sit at (i + 1/2) dx from the domain's corner: a box of exactly
+        # resolution^3 sites centred on the origin needs the domain's corner on a site boundary
+        lo = -0.5 * int(round(p.resolution)) * dx
+        k = math.ceil((R + lo) / dx)
+        domain = ((lo - k * dx,) * 3, (-lo + k * dx,) * 3)
+        blocks = [("cube", Box((lo,) * 3, (-lo,) * 3))]
     elif int(p.drops) == 2:
         dx = p.r0 / p.resolution
         volume = 2 * 4.0 / 3.0 * math.pi * p.r0 ** 3
         name = "coalescence"
         R = 2.6 * p.r0 + 2 * hdx * dx
-        domain = ((-R, -R, -R), (R, R, R))
+        k = int(math.ceil(R / dx))
+        domain = ((-k * dx,) * 3, (k * dx,) * 3)
+        # no site lies on the plane x = 0 (sites at (i + 1/2) dx from the corner): the spheres
+        # of radius r0 centred at -/+ r0 reach it, so their innermost sites are dx apart (the
+        # lattice surfaces touch); the boxes keep each sphere on its side of the plane
+        blocks = [("left", Sphere((-p.r0, 0, 0), p.r0) - Box((0, -R, -R), (R, R, R))),
+                  ("right", Sphere((p.r0, 0, 0), p.r0) - Box((-R, -R, -R), (0, R, R)))]
     else:
         from parsph.errors import InputError
         raise InputError("drops", "1 (a cube) or 2 (two spheres)", p.drops)
@@ -62,25 +72,8 @@ def build(p):
                   viscosity="4.41" if p.method == "young_laplace" else "4.38",
                   normal_threshold=p.normal_threshold, domain=domain,
                   monitor_every=p.end_time / p.samples)
-    if int(p.drops) == 1:
-        # the lattice sites sit at (i + 1/2) dx from the domain's corner: a box of exactly
-        # resolution^3 sites centred on the origin needs the domain's corner on a site boundary
-        n = int(round(p.resolution))
-        lo = -0.5 * n * dx
-        k = math.ceil((R + lo) / dx)
-        domain = ((lo - k * dx,) * 3, (-lo + k * dx,) * 3)
-        scene.domain = domain
-        scene.add("cube", Box((lo,) * 3, (-lo,) * 3), species="liquid", material=liquid)
-    else:
-        n = int(math.ceil(R / dx))
-        scene.domain = ((-n * dx,) * 3, (n * dx,) * 3)
-        # sites at (i + 1/2) dx: the first site off the plane x = 0 is dx/2 away, so two
-        # spheres centred at x = -/+ (r0 + dx/2)... touch with their lattice surfaces
-        c = p.r0
-        scene.add("left", Sphere((-c, 0, 0), p.r0) - Box((0, -R, -R), (R, R, R)),
-                  species="liquid", material=liquid)
-        scene.add("right", Sphere((c, 0, 0), p.r0) - Box((-R, -R, -R), (0, R, R)),
-                  species="liquid", material=liquid)
+    for block, shape in blocks:
+        scene.add(block, shape, species="liquid", material=liquid)
     lattice = 1.0 + 0.5 * dx / r_eq
 
     def monitor(run):

@@ -229,7 +229,6 @@ class Marangoni(_Interface):
                              "density, or 1/dx as printed)", repr(delta))
         self.delta = delta
         self.s_lattice = lattice_surface_density(scene.h_over_dx, scene.dim)
-        self._sigma_T = None
         self.stats.update(layer_max=0, force_max=0.0, delta_scale_min=0.0,
                           delta_scale_max=0.0)
 
