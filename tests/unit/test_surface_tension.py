@@ -124,16 +124,21 @@ def test_two_normal_models_and_missing_flow_are_refused():
 
 
 def test_undeclared_surface_tension_costs_nothing(tmp_path):
-    """A flow scene without surface tension allocates no normal or curvature field, registers
-    no interface term (p_ext is never touched) and has no surface-tension timer or report; the
-    Laplace drop has them."""
+    """A flow scene without surface tension (nor wetting, Marangoni, pair forces) allocates no
+    normal, curvature, solid-normal or Marangoni field, registers no interface term (p_ext is
+    never touched) and has no surface-tension timer or report; the Laplace drop has them."""
+    from parsph.physics.marangoni import Marangoni
+    from parsph.physics.wetting import Wetting
+
     fields = set(st.YoungLaplace.fields) | set(st.CSF.fields)
     hydro = prepare_case(HYDRO, MPI.COMM_SELF, sets={"dx": 0.1})
-    assert not fields & set(hydro.initial_particles(0, 1).fields)
+    every = fields | set(Wetting.fields) | set(Marangoni.fields)   # n_sf, f_marangoni, grad_T, ...
+    assert not every & set(hydro.initial_particles(0, 1).fields)
     flow = [t for t in hydro.terms if t.name == "flow"][0]
     assert flow.interface_terms == []
     s = run_case(HYDRO, MPI.COMM_SELF, out=str(tmp_path / "h"), sets={"dx": 0.1}, max_steps=2)
-    assert not {"young_laplace", "csf"} & (set(s["timers"][0]) | set(s["terms"]))
+    names = {"young_laplace", "csf", "wetting", "marangoni", "pairwise_tension"}
+    assert not names & (set(s["timers"][0]) | set(s["terms"]))
     drop = prepare_case(LAPLACE, MPI.COMM_SELF, sets={"resolution": 4.0})
     assert fields <= set(drop.initial_particles(0, 1).fields)
     assert [t.name for t in [t for t in drop.terms if t.name == "flow"][0].interface_terms] \
