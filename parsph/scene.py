@@ -185,7 +185,9 @@ class Scene:
     ("4.38", or "4.41" for the numerical density at free surfaces), ``wall_pressure``
     ("hydrostatic": the wall rows of Eq. 4.68 with the body force, or "4.68" as printed),
     ``wall_relaxation`` (0.5: wall rows resist liquid entering the wall; 0 = off), ``shifting``
-    (particle shifting coefficient A of Lind et al. 2012; 0 = off, the default).
+    (particle shifting coefficient A of Lind et al. 2012; 0 = off, the default),
+    ``pressure_gradient`` ("outer": where an interface term sets p_o, the bulk gradient 4.35
+    takes pressures relative to the p_o of the nearby free surface; "4.35": as printed).
     Heat (physics ``heat``, docs/thermal.md): ``heat_scheme`` ("explicit", Eq. 4.64, or
     "implicit", Eq. 4.65 with the PETSc prefix ``heat_``), ``mushy_dT`` (Delta T, the half width
     of the mushy band of Eqs. 4.52-4.57, default 2 K), ``dT_control`` (None: no thermal
@@ -214,7 +216,8 @@ class Scene:
     :mod:`parsph.physics.marangoni`), ``marangoni_delta`` ("normalised": the surface delta
     scaled by the layer's particles per area; "1/dx" as printed in Eq. 6.56),
     ``shepard_scaling`` (the (1 + 1/S) of Eqs. 6.15 and 6.28, True by default; False: 2 as in
-    Eqs. 6.2 and 6.27).
+    Eqs. 6.2 and 6.27), ``laplace_smoothing`` (True: the Young-Laplace p_o averaged over the
+    free-surface band; False: per particle as in Eq. 6.16).
     Time series: ``monitor`` (None, or a function ``(run) -> {name: number}`` evaluated on every
     rank after a step, as a case's ``report``; its rows go to ``<out>/monitor.csv`` and to
     ``run.monitor`` in the report) every ``monitor_every`` seconds of simulated time (0: every
@@ -223,13 +226,15 @@ class Scene:
 
     RUN_CONTROL = ("dx", "h_over_dx", "cfl", "end_time", "max_steps", "output_every",
                    "checkpoint_every", "checkpoint_wall", "checkpoint_keep", "progress_every",
-                   "slab_axis", "rebalance_threshold", "dt", "free_surface_shepard", "max_retries", "viscosity",
-                   "wall_pressure", "wall_relaxation", "shifting", "heat_scheme", "mushy_dT",
-                   "dT_control", "latent_smoothing", "interface_shepard", "surface_flux", "ambient_T",
+                   "slab_axis", "rebalance_threshold", "dt", "free_surface_shepard", "max_retries",
+                   "viscosity", "wall_pressure", "wall_relaxation", "shifting",
+                   "pressure_gradient", "heat_scheme", "mushy_dT", "dT_control",
+                   "latent_smoothing", "interface_shepard", "surface_flux", "ambient_T",
                    "ambient_pressure", "ray_density", "laser_mesh_every", "laser_alpha",
                    "laser_optics", "ray_seed", "ray_radius", "laser_shepard", "laser_mesh_radius",
                    "normal_threshold", "contact_angle", "contact_angle_solid", "monitor_every",
-                   "pairwise_range", "marangoni_layer", "marangoni_delta", "shepard_scaling")
+                   "pairwise_range", "marangoni_layer", "marangoni_delta", "shepard_scaling",
+                   "laplace_smoothing")
 
     def __init__(self, name, *, physics, dx, end_time, h_over_dx=1.2, cfl=0.25, dim=3,
                  domain=None, periodic=(), max_steps=None, output_every=None, output_fields=None,
@@ -237,6 +242,7 @@ class Scene:
                  slab_axis=None, rebalance_threshold=0.10, dt=None, gravity=(0.0, 0.0, 0.0),
                  free_surface_shepard=0.95, max_retries=3, viscosity="4.38",
                  wall_pressure="hydrostatic", wall_relaxation=0.5, shifting=0.0,
+                 pressure_gradient="outer",
                  heat_scheme="explicit", mushy_dT=2.0, dT_control=None, latent_smoothing="local",
                  interface_shepard=0.95, surface_flux=None, ambient_T=300.0,
                  ambient_pressure=101325.0, lasers=(), ray_density=100.0, laser_mesh_every=5,
@@ -244,7 +250,7 @@ class Scene:
                  ray_radius=None, laser_shepard=0.95, laser_mesh_radius=None,
                  normal_threshold=0.1, contact_angle=None, contact_angle_solid=None,
                  pairwise_range=2.0, marangoni_layer=None, marangoni_delta="normalised",
-                 shepard_scaling=None,
+                 shepard_scaling=None, laplace_smoothing=True,
                  monitor=None, monitor_every=0.0, description=""):
         self.name = str(name)
         self.physics = list(physics)
@@ -273,6 +279,7 @@ class Scene:
         self.wall_pressure = wall_pressure
         self.wall_relaxation = wall_relaxation
         self.shifting = shifting
+        self.pressure_gradient = pressure_gradient
         self.heat_scheme = heat_scheme
         self.mushy_dT = mushy_dT
         self.dT_control = dT_control
@@ -298,6 +305,7 @@ class Scene:
         self.marangoni_layer = marangoni_layer
         self.marangoni_delta = marangoni_delta
         self.shepard_scaling = shepard_scaling
+        self.laplace_smoothing = laplace_smoothing
         self.monitor = monitor
         self.monitor_every = monitor_every
         self.description = description

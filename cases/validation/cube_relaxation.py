@@ -81,7 +81,8 @@ def build(p):
         lo, hi = analysis.half_extents(run, c, dx)
         return {"farthest_over_req": analysis.farthest(run, c) / r_eq,
                 "aspect": float(np.max(lo + hi) / np.min(lo + hi)),
-                "kinetic_J": analysis.kinetic_energy(run, p.rho, dx)}
+                "kinetic_J": analysis.kinetic_energy(run, p.rho, dx),
+                "spacing_mean_over_dx": analysis.spacing(run, dx)[0]}
 
     def report(run):
         rows = run.monitor
@@ -101,7 +102,7 @@ def build(p):
                             "liquid_particles": run.count("liquid"),
                             "max_speed": analysis.max_speed(run), "r_eq": r_eq,
                             "bulk_compression_mean": comp[0], "bulk_compression_max": comp[1],
-                   "spacing_mean_over_dx": gap[0], "spacing_min_over_dx": gap[1]},
+                            "spacing_mean_over_dx": gap[0], "spacing_min_over_dx": gap[1]},
                 "reference": "a sphere at rest of radius r_eq = %.4g m (volume conserved)" % r_eq,
                 "errors": {"sphericity": abs(far - lattice) / lattice}}
 

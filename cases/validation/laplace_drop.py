@@ -82,7 +82,9 @@ def build(p):
 
     def monitor(run):
         pr, r, c = zones(run)
-        return {"p_core": mean(run, pr, r < 0.5), "p_shell": mean(run, pr, (r >= 0.5) & (r < 0.8))}
+        return {"p_core": mean(run, pr, r < 0.5), "p_shell": mean(run, pr, (r >= 0.5) & (r < 0.8)),
+                "spacing_mean_over_dx": analysis.spacing(run, dx)[0],
+                "farthest_over_r0": analysis.farthest(run, c) / p.r0}
 
     def report(run):
         pr, r, c = zones(run)

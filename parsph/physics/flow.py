@@ -22,7 +22,17 @@ Predictor-corrector step (Eqs. 4.58-4.61):
   - solid with S^l_a > 1e-3 (wall rows): (4.48) over liquid neighbours only           (4.68)
   - solid with S^l_a <= 1e-3 and S_a <= threshold (outer wall layers): (4.49), p_o = 0
   - other solid particles: (4.48).
-* Pressure acceleration (4.35) in the bulk, (4.36) with p_o at the free surface (4.37).
+* Pressure acceleration (4.35) in the bulk, (4.36) with p_o at the free surface (4.37).  Where
+  an interface term sets p_o (surface tension's Young-Laplace pressure), the bulk form (4.35)
+  takes the pressures relative to the outer pressure p_out,a that the particle's free-surface
+  neighbours carry (scene setting ``pressure_gradient``, default "outer"):
+  -sum_b m_b ((p_a - p_out,a)/rho_a^2 + (p_b - p_out,a)/rho_b^2) grad W_ab, with p_out,a the
+  Shepard average of p_o over the free-surface liquid neighbours (0 without any).  In full
+  support sum_b V_b grad W_ab = 0 and this is (4.35); next to a free surface, whose missing
+  neighbours carry p_o, it removes the spurious force (p_a + p_o) sum_b V_b grad W_ab / rho of
+  (4.35) as printed, which for p_o != 0 pushes the layers under the surface outwards (a drop at
+  rest under a uniform p_o = 20 Pa ejected particles within 0.05 s; docs/surface_tension.md).
+  "4.35" keeps the printed form.  Without an external pressure p_out = 0 and nothing changes.
 * Walls (scene setting ``wall_pressure``, default "hydrostatic"): the wall rows (4.68) balance
   the body force and the walls' predicted velocity is u_w + g dt (see ``ppe_assemble``), so a
   liquid at rest stays at rest; "4.68" gives the rows as printed.  ``wall_relaxation`` (0.5)
@@ -236,8 +246,42 @@ def ppe_assemble(x, vol, rho, u, p_ext, species, S, Sl, pidx, indptr, indices, h
 
 
 @njit(parallel=True)
-def pressure_accel(x, vol, rho, p, p_ext, species, S, thr, indptr, indices, h, dim, out):
-    """-(1/rho) grad p for liquid particles: Eq. 4.35 in the bulk, 4.36 at the surface (4.37)."""
+def surface_average(x, vol, v, species, S, thr, indptr, indices, h, dim, out):
+    """The Shepard average sum_b V_b W_ab v_b / sum_b V_b W_ab of ``v`` over the free-surface
+    liquid particles b (S_b <= thr) among each liquid particle's neighbours, itself included
+    where it is one; 0 where there is none.  For a bulk particle next to the surface and
+    v = p_o it is p_out,a of the outer-pressure gradient (module docstring); for a free-surface
+    particle, the band average of the Young-Laplace pressure (``laplace_smoothing``).  Reads
+    ``v`` and ``S`` of ghosts: both must be fresh."""
+    n = indptr.shape[0] - 1
+    a = alpha(h, dim)
+    w0 = w(0.0, h, a)
+    for i in prange(n):
+        out[i] = 0.0
+        if species[i] != 0:
+            continue
+        num = 0.0
+        den = 0.0
+        if S[i] <= thr:
+            num = vol[i] * w0 * v[i]
+            den = vol[i] * w0
+        for q in range(indptr[i], indptr[i + 1]):
+            j = indices[q]
+            if species[j] != 0 or S[j] > thr:
+                continue
+            d0, d1, d2, r = separation(x, i, j)
+            c = vol[j] * w(r, h, a)
+            num += c * v[j]
+            den += c
+        if den > 0.0:
+            out[i] = num / den
+
+
+@njit(parallel=True)
+def pressure_accel(x, vol, rho, p, p_ext, pref, species, S, thr, indptr, indices, h, dim, out):
+    """-(1/rho) grad p for liquid particles: Eq. 4.35 in the bulk with the pressures relative to
+    ``pref`` (the outer pressure p_out, :func:`surface_average` of p_o, or zeros for 4.35 as
+    printed), 4.36 with p_o at the surface (4.37; ``pref`` is not read there)."""
     n = indptr.shape[0] - 1
     a = alpha(h, dim)
     for i in prange(n):
@@ -247,7 +291,7 @@ def pressure_accel(x, vol, rho, p, p_ext, species, S, thr, indptr, indices, h, d
         if species[i] != 0:
             continue
         surface = S[i] <= thr
-        pa = p[i] / (rho[i] * rho[i])
+        pa = (p[i] - pref[i]) / (rho[i] * rho[i])
         for q in range(indptr[i], indptr[i + 1]):
             j = indices[q]
             d0, d1, d2, r = separation(x, i, j)
@@ -257,7 +301,7 @@ def pressure_accel(x, vol, rho, p, p_ext, species, S, thr, indptr, indices, h, d
             if surface:
                 c = mb * (p[j] - p_ext[i]) / (rho[j] * rho[j])
             else:
-                c = mb * (pa + p[j] / (rho[j] * rho[j]))
+                c = mb * (pa + (p[j] - pref[i]) / (rho[j] * rho[j]))
             g = -c * dw(r, h, a) / r
             out[i, 0] += g * d0
             out[i, 1] += g * d1
@@ -345,6 +389,8 @@ class IncompressibleFlow(Term):
         self.hydrostatic_walls = getattr(scene, "wall_pressure", "hydrostatic") == "hydrostatic"
         self.wall_relaxation = float(getattr(scene, "wall_relaxation", 0.5))
         self.shifting = float(getattr(scene, "shifting", 0.0))
+        self.pressure_gradient = getattr(scene, "pressure_gradient", "outer")
+        self.relative_to_outer = self.pressure_gradient == "outer"
         self.solver = None
         self.interface_terms = []
         self.a_max = float(np.linalg.norm(self.g))
@@ -377,6 +423,10 @@ class IncompressibleFlow(Term):
             raise InputError("wall_pressure", "'hydrostatic' (the default: wall rows balance the "
                              "body force) or '4.68' (the thesis's wall rows as printed)",
                              repr(scene.wall_pressure))
+        if self.pressure_gradient not in ("outer", "4.35"):
+            raise InputError("pressure_gradient", "'outer' (the default: the bulk gradient 4.35 "
+                             "relative to the free surface's p_o) or '4.35' (as printed)",
+                             repr(self.pressure_gradient))
         if not (np.isfinite(self.wall_relaxation) and 0.0 <= self.wall_relaxation <= 1.0):
             raise InputError("wall_relaxation", "a number in [0, 1]", self.wall_relaxation)
         if not (np.isfinite(self.shifting) and 0.0 <= self.shifting <= 6.0):
@@ -456,7 +506,9 @@ class IncompressibleFlow(Term):
         h, dim = ctx.h, ctx.dim
         S, Sl = p.owned("shepard"), p.owned("shepard_l")
         shepard_split(p["x"], p["vol"], p["species"], nb.indptr, nb.indices, h, dim, S, Sl)
-        ctx.refresh(["shepard_l", "shepard"] if self.numerical_density else ["shepard_l"])
+        # the interface terms and the outer pressure classify neighbours by their S
+        ctx.refresh(["shepard_l", "shepard"] if self.numerical_density or self.interface_terms
+                    else ["shepard_l"])
         wall_velocity(p["x"], p["vol"], p["u"], p["species"], p["shepard_l"], nb.indptr,
                       nb.indices, h, dim, p["u_wall"][:n])
         ctx.refresh(["u_wall"])
@@ -512,8 +564,12 @@ class IncompressibleFlow(Term):
         st["assemble_s"] += info["assemble_s"]
         st["solve_s"] += info["solve_s"]
         ctx.refresh(["p"])
-        pressure_accel(p["x"], p["vol"], p["rho"], p["p"], p["p_ext"], p["species"], S, self.thr,
-                       nb.indptr, nb.indices, h, dim, acc)
+        p_out = np.zeros(n)
+        if self.interface_terms and self.relative_to_outer:
+            surface_average(p["x"], p["vol"], p["p_ext"], p["species"], p["shepard"], self.thr,
+                            nb.indptr, nb.indices, h, dim, p_out)
+        pressure_accel(p["x"], p["vol"], p["rho"], p["p"], p["p_ext"], p_out, p["species"], S,
+                       self.thr, nb.indptr, nb.indices, h, dim, acc)
         u[liquid] += dt * acc[liquid]                                                # (4.60)
         # (4.61) r^{n+1} = r^n + (u^n + u^{n+1}) dt/2 = r* + (u^{n+1} - u^n) dt/2, written from
         # r* so that positions wrapped on periodic axes by update_layout stay wrapped

@@ -13,7 +13,12 @@ particles.
   the mean curvature is half the sum of its eigenvalues, i.e. half the trace of the projected
   2x2 tensor (with the sign that makes a sphere of radius R have +1/R: K as printed is -grad n).
   The Laplace pressure sigma kappa (1 + 1/S^l) (6.15) becomes p_o = p_amb + Delta p' (6.16) of
-  every liquid particle with S_a <= ``free_surface_shepard``.  No force is applied.
+  every liquid particle with S_a <= ``free_surface_shepard``.  No force is applied.  With
+  ``laplace_smoothing`` (True, the default; not in the thesis) p_o is the Shepard average of
+  Delta p' over the particle's free-surface liquid neighbours (self included): the free-surface
+  band is two to three particles deep and Delta p' differs between its layers (through the
+  (1 + 1/S) of 6.15 and the curvature of the layer's own level set); unsmoothed, the layers are
+  pushed against each other and pair up (docs/surface_tension.md, "Free-surface clumping").
 * ``csf`` (Sec. 6.2): the curvature is the divergence of the unit normals with the liquid-only
   corrected gradient, kappa = -1/2 sum_{b in l} V_b (n_a - n_b) . L^l grad W_ab (6.51), and the
   force f = -(1 + 1/S^n) (sigma/rho) kappa n^ |n~| (6.28, 6.29) acts on liquid particles with a
@@ -42,6 +47,7 @@ from ..kernels.operators import (NEIGHBOURS_ALL, NEIGHBOURS_LIQUID,  # noqa: F40
 from ..kernels.operators import counts as _counts
 from ..kernels.wendland import alpha, dw, separation, w
 from ..scene import SPECIES
+from .flow import surface_average
 from .base import Term
 
 LIQUID = SPECIES["liquid"]
@@ -289,8 +295,13 @@ class YoungLaplace(_Interface):
     # Eq. 6.15's (1 + 1/S^l) is kept by default: without it (2 sigma kappa, scene
     # shepard_scaling=False) a cube's corners do not come in (docs/surface_tension.md).
     fields = {"n_raw": (np.float64, 3), "n_hat": (np.float64, 3), "n_mag": (np.float64, 1),
-              "curvature": (np.float64, 1), "shepard_n": (np.float64, 1)}
+              "curvature": (np.float64, 1), "shepard_n": (np.float64, 1),
+              "laplace": (np.float64, 1)}
     output = ("curvature", "n_hat", "p_ext")
+
+    def __init__(self, scene):
+        super().__init__(scene)
+        self.smoothing = bool(getattr(scene, "laplace_smoothing", True))
 
     def interface(self, ctx, nb, S, Sl, acc, shared):
         t0 = time.perf_counter()
@@ -306,6 +317,12 @@ class YoungLaplace(_Interface):
             dp = sig * kappa * (1.0 + 1.0 / np.where(Sl > 0, Sl, 1.0))              # (6.15)
         else:
             dp = 2.0 * sig * kappa                                                  # (6.2)
+        if self.smoothing:        # Delta p' averaged over the free-surface band (module doc)
+            p.owned("laplace")[:] = np.where(surface, dp, 0.0)
+            ctx.refresh(["laplace"])
+            dp = np.empty(n)
+            surface_average(p["x"], p["vol"], p["laplace"], p["species"], p["shepard"],
+                            self.flow.thr, nb.indptr, nb.indices, ctx.h, ctx.dim, dp)
         p.owned("p_ext")[surface] += dp[surface]                                     # (6.16)
         self._record(ctx, t0, surface.sum(), (nmag[:n] > 0).sum())
 

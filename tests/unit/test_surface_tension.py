@@ -11,7 +11,7 @@ from parsph.api import prepare_case, run_case
 from parsph.errors import InputError
 from parsph.kernels import NeighbourList
 from parsph.physics import surface_tension as st
-from parsph.physics.flow import shepard_split
+from parsph.physics.flow import shepard_split, surface_average
 from tests.helpers import ROOT
 
 LAPLACE = ROOT / "cases" / "validation" / "laplace_drop.py"
@@ -191,3 +191,70 @@ def test_surface_tension_time_step_limit(tmp_path):
     cap = math.sqrt(h ** 3 * 1000.0 / (2 * math.pi * 0.01))
     assert h * h * 1000.0 / (2 * 0.01) > 2 * cap
     assert s["sim_time"] == pytest.approx(0.25 * cap, rel=1e-12)
+
+
+def _flow_kernels_on_sphere(res=8, hdx=2.5):
+    """Lattice sphere (radius 1, dx = 1/res), its neighbour list and S (flow's Shepard sum)."""
+    dx = 1.0 / res
+    h = hdx * dx
+    m = int(res) + 2
+    g = (np.arange(-m, m) + 0.5) * dx
+    X = np.array(np.meshgrid(g, g, g, indexing="ij")).reshape(3, -1).T
+    X = X[np.linalg.norm(X, axis=1) <= 1.0]
+    n = len(X)
+    vol = np.full(n, dx ** 3)
+    sp = np.zeros(n, np.int8)
+    nb = NeighbourList(X, n, 2 * h)
+    S, Sl = np.zeros(n), np.zeros(n)
+    shepard_split(X, vol, sp, nb.indptr, nb.indices, h, 3, S, Sl)
+    return X, vol, sp, nb, S, h
+
+
+def test_uniform_outer_pressure_exerts_no_force():
+    """A liquid at rest whose pressure equals a uniform external pressure p_o = 20 Pa feels no
+    pressure force with the outer-pressure gradient (to rounding: |a| < 1e-9 of p_o/(rho h));
+    the bulk form 4.35 as printed gives the layers under the free surface (S just above 0.95)
+    (p_a + p_o) sum_b V_b grad W_ab / rho, outwards and up to 0.35 p_o/(rho h): the push
+    that made drops under a Young-Laplace pressure eject particles (docs/surface_tension.md)."""
+    from parsph.physics.flow import pressure_accel, surface_average
+
+    X, vol, sp, nb, S, h = _flow_kernels_on_sphere()
+    n, rho, po, thr = len(X), np.full(len(X), 1000.0), 20.0, 0.95
+    p = np.full(n, po)
+    p_ext = np.where(S <= thr, po, 0.0)
+    p_out = np.zeros(n)
+    surface_average(X, vol, p_ext, sp, S, thr, nb.indptr, nb.indices, h, 3, p_out)
+    band = (S > thr) & (p_out > 0)                     # bulk particles next to the surface
+    assert band.sum() > 50 and np.allclose(p_out[band], po)
+    scale = po / (1000.0 * h)
+    acc = np.zeros((n, 3))
+    pressure_accel(X, vol, rho, p, p_ext, p_out, sp, S, thr, nb.indptr, nb.indices, h, 3, acc)
+    assert np.abs(acc).max() < 1e-9 * scale
+    pressure_accel(X, vol, rho, p, p_ext, np.zeros(n), sp, S, thr, nb.indptr, nb.indices, h, 3,
+                   acc)
+    radial = np.sum(acc * X, axis=1) / np.linalg.norm(X, axis=1)
+    assert radial[band].max() > 0.05 * scale and radial[band].min() > -1e-9 * scale
+
+
+def test_laplace_smoothing_is_an_average_over_the_surface_band():
+    """The band average of a constant is that constant, on the band and at the bulk particles
+    next to it (their outer pressure), and 0 deeper in; of a field that varies, it lies within
+    the field's range on the band and varies less."""
+    X, vol, sp, nb, S, h = _flow_kernels_on_sphere(res=14)   # a core beyond the band's reach
+    band = S <= 0.95
+    out = np.zeros(len(X))
+    surface_average(X, vol, np.where(band, 3.0, 0.0), sp, S, 0.95, nb.indptr, nb.indices,
+                       h, 3, out)
+    assert np.allclose(out[band], 3.0)
+    inner = ~band
+    assert np.allclose(out[inner & (out > 0)], 3.0) and np.sum(inner & (out == 0.0)) > 50
+    v = np.where(band, 1.0 + X[:, 0], 0.0)
+    surface_average(X, vol, v, sp, S, 0.95, nb.indptr, nb.indices, h, 3, out)
+    assert out[band].min() >= v[band].min() and out[band].max() <= v[band].max()
+    assert np.std(out[band]) < np.std(v[band])
+
+
+def test_bad_pressure_gradient_is_refused():
+    with pytest.raises(InputError) as e:
+        prepare_case(LAPLACE, MPI.COMM_SELF, sets={"pressure_gradient": "both"})
+    assert "pressure_gradient" in str(e.value)

@@ -14,18 +14,30 @@ LAPLACE = ROOT / "cases" / "validation" / "laplace_drop.py"
 OSC = ROOT / "cases" / "validation" / "drop_oscillation.py"
 
 
-@pytest.mark.parametrize("method, bound", [("young_laplace", 0.25), ("csf", 0.35)])
-def test_laplace_pressure_jump(tmp_path, method, bound):
-    """r0/dx = 8 for 0.05 s: the core pressure is 20 Pa within ``bound``.  At r0/dx = 10 and
-    0.1 s the errors were 13.6 % (YL; thesis 13.6 %) and see docs (CSF; thesis 18.0 %); a
-    coarser drop and a shorter run are worse, and a sign error in the curvature or the force
-    would give a negative pressure or an error near 100 %."""
-    s = run_case(LAPLACE, MPI.COMM_SELF, out=str(tmp_path),
-                 sets={"method": method, "resolution": 8.0, "end_time": 0.05})
+@pytest.mark.parametrize("method, scaling, bound, spacing", [
+    ("young_laplace", None, 0.45, 0.8), ("young_laplace", False, 0.22, 0.95),
+    ("csf", None, 0.35, 0.0)])
+def test_laplace_pressure_jump(tmp_path, method, scaling, bound, spacing):
+    """r0/dx = 8 for 0.05 s: the core pressure is 20 Pa within ``bound`` and the drop keeps
+    its particles apart (mean nearest-neighbour distance above ``spacing`` dx; 1 on the lattice).
+
+    Young-Laplace with Eq. 6.15's (1 + 1/S) (the default): measured 35.9 %, spacing 0.84 dx
+    (26.6 % at r0/dx = 10 and 0.1 s; thesis 13.6 %); with 2 sigma kappa (``shepard_scaling``
+    False): 15.5 %, 0.99 dx (9.9 % at 10).  The (1 + 1/S) raises p_o in the outer layers of the
+    free-surface band, and with the outer-pressure gradient the core takes the band's mean
+    (docs/surface_tension.md).  With the printed gradient and no band average, 6.9 % but 0.38 dx:
+    the surface layers had clumped.  CSF: see docs (thesis 18.0 % at 10).  A coarser drop and a
+    shorter run are worse, and a sign error in the curvature or the force would give a negative
+    pressure or an error near 100 %."""
+    sets = {"method": method, "resolution": 8.0, "end_time": 0.05}
+    if scaling is not None:
+        sets["shepard_scaling"] = scaling
+    s = run_case(LAPLACE, MPI.COMM_SELF, out=str(tmp_path), sets=sets)
     err = s["errors"]["laplace_pressure"]
     assert s["metrics"]["p_core_Pa"] > 0
     assert err < bound, err
     assert s["terms"]["flow"]["retries"] == 0
+    assert s["metrics"]["spacing_mean_over_dx"] > spacing, s["metrics"]
 
 
 def test_csf_drop_oscillation_frequency_and_damping(tmp_path):
