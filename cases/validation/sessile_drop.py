@@ -105,8 +105,10 @@ def build(p):
     except (ValueError, ZeroDivisionError):
         H0, B0 = p.r0, p.r0
     spread = B0
-    if g > 0:                                 # gravity flattens the drop: a wider substrate
-        spread = max(B0, math.sqrt(2.0 * p.r0 ** 3 / (3.0 * max(H0 * 0.5, 2 * dx))))
+    if g > 0:      # gravity flattens the drop to a puddle of height about min(H0/2, H_inf of
+        # Eq. 6.69) but no thinner than a layer: a substrate that holds the puddle's radius
+        h_inf = 2.0 * math.sqrt(p.sigma / (p.rho * g)) * math.sin(math.radians(theta) / 2)
+        spread = max(B0, math.sqrt(2.0 * p.r0 ** 3 / (3.0 * max(min(0.5 * H0, h_inf), dx))))
     R_plate = max(p.r0, spread) + rmax + dx
     R_plate = math.ceil(R_plate / dx) * dx
     L = R_plate + 2.0 * dx

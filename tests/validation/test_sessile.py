@@ -51,3 +51,16 @@ def test_printed_sign_does_not_wet(tmp_path, pc_reuse):
     bound lies between them)."""
     m = _angle(tmp_path, 60.0, printed_sign=True)
     assert m["theta_deg"] > 64.0
+
+
+def test_gravity_flattens_the_drop_towards_the_capillary_limit(tmp_path, pc_reuse):
+    """Sec. 6.2.3.4 at its coarse end: Bo = 10 (g = 100 m/s^2), Theta_inf = 50 degrees, r0/dx = 6,
+    50 ms.  The drop must flatten well below the gravity-free cap (H = 0.65 r0, Eq. 6.66;
+    measured 0.51 r0 at Bo = 0.01, r0/dx = 8) and stay above half the gravity-dominated limit
+    H_inf = 0.27 r0 (Eq. 6.69), on the substrate (no particle below its face).  Measured
+    0.23 r0 (14 % below H_inf: the puddle is 1.4 particles high at this resolution);
+    docs/wetting.md has r0/dx = 8 and 12 (5 % and 29 % above H_inf, both still falling slowly
+    at 40-50 ms)."""
+    m = _angle(tmp_path, 50.0, bond=10.0)
+    assert 0.5 * m["H_inf_over_r0"] < m["H_over_r0"] < 0.45, m
+    assert m["lowest_over_dx"] > -0.5, m                  # the wall holds it
