@@ -564,10 +564,13 @@ class IncompressibleFlow(Term):
         st["assemble_s"] += info["assemble_s"]
         st["solve_s"] += info["solve_s"]
         ctx.refresh(["p"])
-        p_out = np.zeros(n)
-        if self.interface_terms and self.relative_to_outer:
-            surface_average(p["x"], p["vol"], p["p_ext"], p["species"], p["shepard"], self.thr,
-                            nb.indptr, nb.indices, h, dim, p_out)
+        # p_out: zero where no term sets p_o (p_ext itself is then zero: no allocation)
+        p_out = p.owned("p_ext")
+        if self.interface_terms:
+            p_out = np.zeros(n)
+            if self.relative_to_outer:
+                surface_average(p["x"], p["vol"], p["p_ext"], p["species"], p["shepard"],
+                                self.thr, nb.indptr, nb.indices, h, dim, p_out)
         pressure_accel(p["x"], p["vol"], p["rho"], p["p"], p["p_ext"], p_out, p["species"], S,
                        self.thr, nb.indptr, nb.indices, h, dim, acc)
         u[liquid] += dt * acc[liquid]                                                # (4.60)
