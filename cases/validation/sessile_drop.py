@@ -105,9 +105,11 @@ def build(p):
     except (ValueError, ZeroDivisionError):
         H0, B0 = p.r0, p.r0
     spread = B0
-    if g > 0:      # gravity flattens the drop to a puddle of height about min(H0/2, H_inf of
-        # Eq. 6.69) but no thinner than a layer: a substrate that holds the puddle's radius
-        h_inf = 2.0 * math.sqrt(p.sigma / (p.rho * g)) * math.sin(math.radians(theta) / 2)
+    # the gravity-dominated drop height of Eq. 6.69 (substrate size and report)
+    h_inf = 2.0 * math.sqrt(p.sigma / (p.rho * g)) * math.sin(math.radians(theta) / 2) \
+        if g > 0 else math.inf
+    if g > 0:      # gravity flattens the drop to a puddle of height about min(H0/2, H_inf)
+        # but no thinner than a layer: a substrate that holds the puddle's radius
         spread = max(B0, math.sqrt(2.0 * p.r0 ** 3 / (3.0 * max(min(0.5 * H0, h_inf), dx))))
     R_plate = max(p.r0, spread) + rmax + dx
     R_plate = math.ceil(R_plate / dx) * dx
@@ -173,6 +175,7 @@ def build(p):
         th = contact_angle_of(H, B)
         u = run.field("u", "liquid")
         speed = run.max(float(np.max(np.linalg.norm(u, axis=1))) if len(u) else 0.0)
+        compression = bulk_compression(run, hdx)
         rows = run.monitor
         ek = [row["E_kin"] for row in rows]
         late = [row["theta"] for row in rows if row["time"] >= 0.75 * p.end_time - 1e-15]
@@ -190,12 +193,11 @@ def build(p):
                    "centre_shift_over_dx": float(np.hypot(*c)) / dx,
                    "base_over_dx": base / dx, "first_layer_count": n1,
                    "lowest_over_dx": z_low / dx,
-                   "bulk_compression_mean": bulk_compression(run, hdx)[0],
-                   "bulk_compression_max": bulk_compression(run, hdx)[1]}
+                   "bulk_compression_mean": compression[0],
+                   "bulk_compression_max": compression[1]}
         errors = {"contact_angle": abs(th - theta) / theta}
         if g > 0:
-            H_inf = 2.0 * math.sqrt(p.sigma / (p.rho * g)) * math.sin(math.radians(theta) / 2)
-            metrics.update({"bond": p.bond, "H_inf_over_r0": H_inf / r0_eff})
+            metrics.update({"bond": p.bond, "H_inf_over_r0": h_inf / r0_eff})
         return {"metrics": metrics,
                 "reference": "spherical cap of the drop's volume, Eqs. 6.63-6.67 (Theta = %g deg)"
                              % theta,

@@ -51,6 +51,9 @@ from .flow import surface_average
 from .base import Term
 
 LIQUID = SPECIES["liquid"]
+# what the normal models of Eqs. 6.4-6.14 / 6.51 allocate (young_laplace, csf, wetting)
+NORMAL_FIELDS = {"n_raw": (np.float64, 3), "n_hat": (np.float64, 3), "n_mag": (np.float64, 1),
+                 "curvature": (np.float64, 1), "shepard_n": (np.float64, 1)}
 
 
 
@@ -294,9 +297,7 @@ class YoungLaplace(_Interface):
     material_properties = ("sigma",)
     # Eq. 6.15's (1 + 1/S^l) is kept by default: without it (2 sigma kappa, scene
     # shepard_scaling=False) a cube's corners do not come in (docs/surface_tension.md).
-    fields = {"n_raw": (np.float64, 3), "n_hat": (np.float64, 3), "n_mag": (np.float64, 1),
-              "curvature": (np.float64, 1), "shepard_n": (np.float64, 1),
-              "laplace": (np.float64, 1)}
+    fields = dict(NORMAL_FIELDS, laplace=(np.float64, 1))
     output = ("curvature", "n_hat", "p_ext")
 
     def __init__(self, scene):
@@ -332,8 +333,7 @@ class CSF(_Interface):
 
     name = "csf"
     material_properties = ("sigma",)
-    fields = {"n_raw": (np.float64, 3), "n_hat": (np.float64, 3), "n_mag": (np.float64, 1),
-              "curvature": (np.float64, 1), "shepard_n": (np.float64, 1)}
+    fields = dict(NORMAL_FIELDS)
     output = ("curvature", "n_hat")
 
     def __init__(self, scene):

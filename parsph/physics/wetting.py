@@ -68,8 +68,8 @@ from ..kernels.operators import _inv3
 from ..kernels.wendland import alpha, dw, separation, w
 from ..scene import SPECIES
 from .base import Term
-from .surface_tension import (NEIGHBOURS_ALL, NEIGHBOURS_SOLID, _angle, liquid_curvature,
-                              raw_normals, smooth_normals)
+from .surface_tension import (NEIGHBOURS_ALL, NEIGHBOURS_SOLID, NORMAL_FIELDS, _angle,
+                              liquid_curvature, raw_normals, smooth_normals)
 
 LIQUID = SPECIES["liquid"]
 PARALLEL_GUARD = 0.995     # |n^lg . n^sf| above which no correction is applied (Sec. 6.2.1.1)
@@ -228,9 +228,7 @@ class Wetting(Term):
 
     name = "wetting"
     requires = ("csf",)
-    fields = {"n_raw": (np.float64, 3), "n_hat": (np.float64, 3), "n_mag": (np.float64, 1),
-              "curvature": (np.float64, 1), "shepard_n": (np.float64, 1),
-              "n_sf": (np.float64, 3)}
+    fields = dict(NORMAL_FIELDS, n_sf=(np.float64, 3))
     output = ("n_sf",)
 
     def __init__(self, scene):

@@ -18,8 +18,9 @@ LAPLACE = ROOT / "cases" / "validation" / "laplace_drop.py"
 HYDRO = ROOT / "cases" / "validation" / "hydrostatic.py"
 
 
-def lattice_sphere(res, hdx, eps_h, tangent, offset=0.0):
-    """kappa r0, |n~| h, S^n, S^l and r/r0 of a lattice sphere of radius 1 with dx = 1/res."""
+def _sphere(res, hdx=2.5, offset=0.0):
+    """A lattice sphere of radius 1 (dx = 1/res, sites shifted by ``offset`` dx): positions,
+    volumes, species, neighbour list, S and S^l (the flow's Shepard sums), h."""
     dx = 1.0 / res
     h = hdx * dx
     m = int(res) + 2
@@ -32,6 +33,13 @@ def lattice_sphere(res, hdx, eps_h, tangent, offset=0.0):
     nb = NeighbourList(X, n, 2 * h)
     S, Sl = np.zeros(n), np.zeros(n)
     shepard_split(X, vol, sp, nb.indptr, nb.indices, h, 3, S, Sl)
+    return X, vol, sp, nb, S, Sl, h
+
+
+def lattice_sphere(res, hdx, eps_h, tangent, offset=0.0):
+    """kappa r0, |n~| h, S^n, S^l and r/r0 of a lattice sphere of radius 1 with dx = 1/res."""
+    X, vol, sp, nb, S, Sl, h = _sphere(res, hdx, offset)
+    n, dx = len(X), 1.0 / res
     raw = np.zeros((n, 3))
     st.raw_normals(X, vol, sp, st.NEIGHBOURS_LIQUID, True, nb.indptr, nb.indices, h, 3, raw)
     nhat, nmag = np.zeros((n, 3)), np.zeros(n)
@@ -193,23 +201,6 @@ def test_surface_tension_time_step_limit(tmp_path):
     assert s["sim_time"] == pytest.approx(0.25 * cap, rel=1e-12)
 
 
-def _flow_kernels_on_sphere(res=8, hdx=2.5):
-    """Lattice sphere (radius 1, dx = 1/res), its neighbour list and S (flow's Shepard sum)."""
-    dx = 1.0 / res
-    h = hdx * dx
-    m = int(res) + 2
-    g = (np.arange(-m, m) + 0.5) * dx
-    X = np.array(np.meshgrid(g, g, g, indexing="ij")).reshape(3, -1).T
-    X = X[np.linalg.norm(X, axis=1) <= 1.0]
-    n = len(X)
-    vol = np.full(n, dx ** 3)
-    sp = np.zeros(n, np.int8)
-    nb = NeighbourList(X, n, 2 * h)
-    S, Sl = np.zeros(n), np.zeros(n)
-    shepard_split(X, vol, sp, nb.indptr, nb.indices, h, 3, S, Sl)
-    return X, vol, sp, nb, S, h
-
-
 def test_uniform_outer_pressure_exerts_no_force():
     """A liquid at rest whose pressure equals a uniform external pressure p_o = 20 Pa feels no
     pressure force with the outer-pressure gradient (to rounding: |a| < 1e-9 of p_o/(rho h));
@@ -218,7 +209,7 @@ def test_uniform_outer_pressure_exerts_no_force():
     that made drops under a Young-Laplace pressure eject particles (docs/surface_tension.md)."""
     from parsph.physics.flow import pressure_accel, surface_average
 
-    X, vol, sp, nb, S, h = _flow_kernels_on_sphere()
+    X, vol, sp, nb, S, _, h = _sphere(8)
     n, rho, po, thr = len(X), np.full(len(X), 1000.0), 20.0, 0.95
     p = np.full(n, po)
     p_ext = np.where(S <= thr, po, 0.0)
@@ -240,7 +231,7 @@ def test_laplace_smoothing_is_an_average_over_the_surface_band():
     """The band average of a constant is that constant, on the band and at the bulk particles
     next to it (their outer pressure), and 0 deeper in; of a field that varies, it lies within
     the field's range on the band and varies less."""
-    X, vol, sp, nb, S, h = _flow_kernels_on_sphere(res=14)   # a core beyond the band's reach
+    X, vol, sp, nb, S, _, h = _sphere(14)                    # a core beyond the band's reach
     band = S <= 0.95
     out = np.zeros(len(X))
     surface_average(X, vol, np.where(band, 3.0, 0.0), sp, S, 0.95, nb.indptr, nb.indices,
