@@ -32,9 +32,9 @@ x = L/2 (h = H).  Also Eq. 6.75: with these k, c_p, Pe = L u_max rho c_p / k = 0
 (the text lost a factor 100); the temperature is then not quite the conduction profile once the
 liquid moves (reported as the surface gradient against Delta T/L).
 Reports: the y-averaged u_x of the liquid columns at x = L/2 (|x - L/2| < dx) in layers of dx
-against Eq. 6.74 at the particles' own height; the error is the mean over the layers of
-|u_SPH - u_exact| / |u_exact(H)| (the thesis's "mean relative error" over the depth: relative to
-u_max, since u_exact passes zero at z = 2H/3); u_x at the surface (the Marangoni layer of the
+against Eq. 6.74 at the particles' own height; the error is the mean over the layers (weighted
+by their particle counts) of |u_SPH - u_exact| / |u_exact(H)| (the thesis's "mean relative
+error" over the depth: relative to u_max, since u_exact passes zero at z = 2H/3); u_x at the surface (the Marangoni layer of the
 column) against -0.1894 m/s; the mean dT/dx of the surface layer against Delta T/L; the final
 rate of change of the surface speed (steady state).
 Thesis (Fig. 6.23): 1.5 % at L/dx = 80 down to 0.15 % at L/dx = 640.
@@ -42,10 +42,11 @@ Also reported: the Marangoni force per area over the centre half against tau = s
 T/L (``force_per_area_over_tau``; 0.85-0.93 with delta_s = 1/dx, the one-layer set losing
 particles on the sheared surface, 0.92-0.96 with the default normalised delta_s).
 Measured (2-core VM shared with other jobs, one rank, ny = 8, normalised delta_s,
-docs/marangoni.md): L/dx = 24 to 0.016 s, 777 steps, 99 s wall, 5.0 %; L/dx = 40 to 0.015 s,
-942 steps, 311 s wall, 7.3 % (10.1 % with delta_s = 1/dx): the force is right, the shape of the
-profile is not (the return flow 25-30 % weak, the surface layer right): the viscous operator
-at the free surface (flow.py), docs/marangoni.md.
+docs/marangoni.md): L/dx = 24 to 0.016 s, 777 steps, 99 s wall, 4.9 %; L/dx = 40 to 0.015 s,
+942 steps, 311 s wall, 7.8 %; L/dx = 80 to 0.015 s, 1,574 steps, 947 s wall, 7.0 % (thesis
+1.5 %): the force is right, the shape of the profile is not (the return flow 20-30 % weak):
+the momentum operators at the free surface and under the strong hydrostatic pressure
+(flow.py), docs/marangoni.md.
 
     python -m parsph cases/validation/marangoni_cavity.py --set L_over_dx=40 --out /tmp/marangoni_40
     python -m parsph study cases/validation/marangoni_cavity.py
@@ -164,9 +165,14 @@ def build(p):
         return row
 
     def errors(prof):
+        """Mean (weighted by the layers' particle counts) and largest |u - u_exact| / u_max
+        over the layers: a layer that holds a stray particle above the surface in a few
+        samples (0.2 particles on average at L/dx = 80, 16 in a full layer) weighs that little."""
         prof = prof[prof[:, 0] > 0]
         d = np.abs(prof[:, 2] - prof[:, 3]) / abs(u_surface_exact)
-        return float(np.mean(d)), float(np.max(d)), prof
+        mean = float(np.sum(prof[:, 0] * d) / np.sum(prof[:, 0])) if len(d) else float("nan")
+        full = prof[:, 0] >= 0.5 * prof[:, 0].max() if len(d) else prof[:, 0] > 0
+        return mean, float(np.max(d[full])) if full.any() else float("nan"), prof
 
     def report(run):
         x, sel = column(run)

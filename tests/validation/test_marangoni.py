@@ -152,8 +152,9 @@ def test_heated_cavity(tmp_path):
     """The cavity at L/dx = 24 (H = 3 dx, 8 periodic layers; 777 steps, about a minute of CPU
     on one core) to t = 0.016 s, three decay times of the slowest viscous mode (5e-3 s), the
     profile averaged over the last third: the y-averaged u_x at x = L/2 against Eq. 6.74.
-    Measured with the normalised delta_s: mean error 0.050 of u_max, the surface layer 0.037 of
-    u_max off Eq. 6.74 at its height; the surface speed spreads by 10 % of u_max between the
+    Measured with the normalised delta_s: mean error 0.049 of u_max (layers weighted by their
+    particle counts; 0.050 unweighted), the surface layer 0.037 of u_max off Eq. 6.74 at its
+    height; the surface speed spreads by 10 % of u_max between the
     samples (a sloshing wave), so the average of the 10 samples carries about 3 % of noise.
     Bounds 0.09 and 0.10: the measurement plus about that noise again (a change of numerics
     moves the sampled phases); without the force the errors would be 0.28 and 0.4 (u = 0),
