@@ -565,19 +565,37 @@ class Simulation:
                 self.step_tables["monitor"].append(self.step, self.t, self.dt, rec)
 
     def _reload_monitor(self):
-        """After a restart: the monitor rows up to the checkpoint's step, from monitor_steps.csv."""
+        """After a restart: the monitor rows up to the checkpoint's step, from monitor_steps.csv
+        of the output folder, or, where that has none (a restart into another ``--out``), of the
+        folder the checkpoint was written in; those rows are then copied into the new folder's
+        table, so that it holds the whole series."""
         import csv
 
-        path = os.path.join(self.out_dir, "monitor_steps.csv")
-        if self.scene.monitor is None or not os.path.exists(path):
+        if self.scene.monitor is None:
             return
+        path = os.path.join(self.out_dir, "monitor_steps.csv")
+        copy = False
+        if not os.path.exists(path):
+            origin = os.path.dirname(os.path.dirname(os.path.abspath(self.restarted_from)))
+            path = os.path.join(origin, "monitor_steps.csv")
+            copy = True
+            if not os.path.exists(path):
+                return
         with open(path, newline="") as f:
-            rows = list(csv.DictReader(f))
+            rows = [r for r in csv.DictReader(f) if int(r["step"]) <= self.step]
+
+        def values(r):
+            return {k: float(v) for k, v in r.items() if k not in ("step", "time", "dt")
+                    and v not in ("", None)}
+
         for r in rows:
-            if int(r["step"]) <= self.step:
-                row = {"step": int(r["step"]), "time": float(r["time"])}
-                row.update({k: float(v) for k, v in r.items() if k not in ("step", "time", "dt")})
-                self.monitor_rows.append(row)
+            self.monitor_rows.append(dict({"step": int(r["step"]), "time": float(r["time"])},
+                                          **values(r)))
+        if copy and rows and self.rank == 0:
+            table = StepTable(self.out_dir, "monitor", self.step - 1)
+            self.step_tables["monitor"] = table
+            for r in rows:
+                table.append(int(r["step"]), float(r["time"]), float(r["dt"]), values(r))
         if self.monitor_rows:
             self._monitor_due_after(self.monitor_rows[-1]["time"])
 

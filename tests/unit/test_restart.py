@@ -173,3 +173,29 @@ def test_thermal_restart_keeps_the_controller_and_the_energy_count(tmp_path):
     assert resumed["sim_time"] == straight["sim_time"]
     assert resumed["steps"] == straight["steps"]
     assert resumed["terms"]["heat"]["energy_in_J"] == straight["terms"]["heat"]["energy_in_J"]
+
+
+def test_restart_into_another_folder_keeps_the_monitor_series(tmp_path):
+    """A run restarted from a checkpoint into another ``--out`` continues the scene's monitor
+    series: the new folder's monitor_steps.csv holds the rows before the checkpoint (read from
+    the folder it was written in) and the rows after it, identical to an uninterrupted run's
+    (the restart is bit for bit), and the report, which averages the last fifth of the monitor
+    samples, gives the same metrics."""
+    import csv
+
+    case = os.path.join(ROOT, "cases", "validation", "laplace_drop.py")
+    sets = {"resolution": 5.0, "end_time": 0.01, "samples": 10}
+    straight = run_case(case, MPI.COMM_SELF, out=str(tmp_path / "a"), sets=sets)
+    run_case(case, MPI.COMM_SELF, out=str(tmp_path / "b"), sets=sets, max_steps=20)
+    resumed = run_case(case, MPI.COMM_SELF, out=str(tmp_path / "c"), sets=sets,
+                       restart=str(tmp_path / "b"))
+    assert resumed["restarted_from"].endswith("step_00000020.h5")
+
+    def rows(run):
+        with open(tmp_path / run / "monitor_steps.csv", newline="") as f:
+            return list(csv.reader(f))
+
+    a, c = rows("a"), rows("c")
+    assert len(a) > 5 and int(a[1][0]) == 0 and int(a[-1][0]) > 20
+    assert c == a
+    assert resumed["metrics"] == straight["metrics"]
