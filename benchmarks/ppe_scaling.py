@@ -63,14 +63,15 @@ def main():
                 continue
             f = s["terms"]["flow"]
             t = s["timers"]
-            flow_s = max(r.get("flow", {}).get("seconds", 0.0) for r in t)
-            nb_s = max(r.get("neighbours", {}).get("seconds", 0.0) for r in t)
+            # a step: the flow's own time and what it calls (neighbours, halo, migration)
+            step_s = max(sum(r.get(k, {}).get("own_seconds", 0.0) for k in
+                             ("flow", "neighbours", "halo", "migrate", "ghost_plan")) for r in t)
             row = {"dx": dx, "solver": solver, "ranks": s["ranks"], "particles": s["particles"],
                    "liquid": s["particles_by_species"].get("liquid", 0), "steps": s["steps"],
                    "iterations_mean": f["iterations_mean"], "iterations_max": f["iterations_max"],
                    "solve_ms": 1e3 * f["solve_s"] / f["solves"],
                    "assemble_ms": 1e3 * f["assemble_s"] / f["solves"],
-                   "step_ms": 1e3 * (flow_s + nb_s) / s["steps"], "comm_share": s["comm_share"],
+                   "step_ms": 1e3 * step_s / s["steps"], "comm_share": s["comm_share"],
                    "steal_percent": s["steal_percent"], "pc_builds": f.get("pc_builds"),
                    "pc_reused": f.get("pc_reused")}
             rows.append(row)

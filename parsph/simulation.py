@@ -385,6 +385,8 @@ class Simulation:
         self._neighbours()
         self.ctx.time = self.t
         for term in self.terms:
+            if not term.steps:
+                continue
             self.decomp.require(p, term.reads)
             with self.timers(term.name):
                 term.step(self.ctx, dt)
@@ -650,7 +652,8 @@ class Simulation:
         per_rank = []
         for tm in timers:
             comm_s = sum(tm.get(k, {}).get("seconds", 0.0) for k in comm_keys)
-            step_s = sum(tm.get(k, {}).get("seconds", 0.0) for k in step_keys)
+            # own seconds: the flow's step includes the halo, neighbour and interface timers
+            step_s = sum(tm.get(k, {}).get("own_seconds", 0.0) for k in step_keys)
             per_rank.append({"comm_s": comm_s, "step_s": step_s})
         comm_share = max(r["comm_s"] for r in per_rank) / max(max(r["step_s"] for r in per_rank), 1e-300)
         out = {

@@ -4,24 +4,37 @@ from contextlib import contextmanager
 
 
 class Timers:
+    """``seconds`` of a name includes the timers opened inside it (the flow's step includes the
+    neighbour search, the halo exchanges and the interface terms it calls); ``own_seconds``
+    excludes them, so the own seconds of all names add up to the time spent in any of them."""
+
     def __init__(self):
         self.total = {}
+        self.own = {}
         self.calls = {}
+        self._inner = []          # per open timer: seconds spent in timers opened inside it
 
     @contextmanager
     def __call__(self, name):
         t0 = time.perf_counter()
+        self._inner.append(0.0)
         try:
             yield
         finally:
-            self.add(name, time.perf_counter() - t0)
+            seconds = time.perf_counter() - t0
+            inner = self._inner.pop()
+            if self._inner:
+                self._inner[-1] += seconds
+            self.add(name, seconds, seconds - inner)
 
-    def add(self, name, seconds):
+    def add(self, name, seconds, own=None):
         self.total[name] = self.total.get(name, 0.0) + seconds
+        self.own[name] = self.own.get(name, 0.0) + (seconds if own is None else own)
         self.calls[name] = self.calls.get(name, 0) + 1
 
     def as_dict(self):
-        return {k: {"seconds": round(v, 6), "calls": self.calls[k]} for k, v in self.total.items()}
+        return {k: {"seconds": round(v, 6), "own_seconds": round(self.own[k], 6),
+                    "calls": self.calls[k]} for k, v in self.total.items()}
 
 
 def read_steal():

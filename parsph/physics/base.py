@@ -67,6 +67,8 @@ class Term:
     moves_particles = False
     manages_layout = False   # a term that moves particles mid-step and calls update_layout
     can_retry = False        # a term that may raise RetryStep (the step's start state is kept)
+    steps = True             # False: its work runs inside another term's step (the interface
+                             # terms inside the flow's, timed there under their own names)
 
     def __init__(self, scene):
         self.scene = scene

@@ -520,7 +520,8 @@ class IncompressibleFlow(Term):
             p.owned("p_ext")[:] = 0.0
             shared = {}
             for term in self.interface_terms:
-                term.interface(ctx, nb, S, Sl, acc, shared)
+                with ctx.timers(term.name):     # the term's own timer (also inside "flow")
+                    term.interface(ctx, nb, S, Sl, acc, shared)
         u = p.owned("u")
         u[liquid] = p.owned("u0")[liquid] + dt * (acc[liquid] + self.g)             # (4.59)
         ctx.refresh(["u"])

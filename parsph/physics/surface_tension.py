@@ -214,6 +214,7 @@ class _Interface(Term):
     requires = ("flow",)
     material_species = ("liquid", "fluid")   # walls and solids need no sigma
     SHEPARD_SCALING = True   # the (1 + 1/S) factor of Eqs. 6.15 / 6.28 (scene: shepard_scaling)
+    steps = False            # the flow calls interface() inside its step (and times it)
 
     def __init__(self, scene):
         super().__init__(scene)
@@ -237,9 +238,6 @@ class _Interface(Term):
                              "liquid's free surface)", repr(list(terms)))
         self.flow = terms["flow"]
         self.flow.add_interface_term(self)
-
-    def step(self, ctx, dt):
-        """Nothing of its own: the flow calls :meth:`interface` inside its step."""
 
     def sigma(self, particles):
         """sigma_a of the owned particles (the material's, at T where the scene has heat)."""

@@ -228,6 +228,7 @@ class Wetting(Term):
 
     name = "wetting"
     requires = ("csf",)
+    steps = False            # CSF calls curvature() inside the flow's step (in csf's timer)
     fields = dict(NORMAL_FIELDS, n_sf=(np.float64, 3))
     output = ("n_sf",)
 
@@ -265,9 +266,6 @@ class Wetting(Term):
     @property
     def wetting_branch(self):
         return self.theta <= 90.0
-
-    def step(self, ctx, dt):
-        """Nothing of its own: CSF calls :meth:`curvature` inside the flow step."""
 
     def _solid_normals(self, ctx, nb):
         """n^sf of Eqs. 6.33-6.35 into ``n_sf`` (owned liquid rows, unit or zero)."""

@@ -249,3 +249,17 @@ def test_bad_pressure_gradient_is_refused():
     with pytest.raises(InputError) as e:
         prepare_case(LAPLACE, MPI.COMM_SELF, sets={"pressure_gradient": "both"})
     assert "pressure_gradient" in str(e.value)
+
+
+def test_interface_terms_have_their_own_timer(tmp_path):
+    """The Young-Laplace term works inside the flow's step; its timer holds that time (at least
+    the time the term counts itself, ``terms.young_laplace.time_s``), and the flow's own
+    seconds exclude it, so that the own seconds of the step's timers add up to the step."""
+    s = run_case(LAPLACE, MPI.COMM_SELF, out=str(tmp_path), sets={"resolution": 4.0},
+                 max_steps=3)
+    t = s["timers"][0]
+    yl = t["young_laplace"]
+    assert yl["calls"] == 3 and yl["seconds"] >= s["terms"]["young_laplace"]["time_s"] > 0
+    inner = sum(t[k]["seconds"] for k in ("young_laplace", "neighbours", "halo") if k in t)
+    assert t["flow"]["own_seconds"] <= t["flow"]["seconds"] - yl["seconds"] + 1e-9
+    assert t["flow"]["own_seconds"] > 0 and inner > 0
