@@ -133,7 +133,8 @@ def main(argv=None):
                                 "mirror_asymmetry_over_dx"],
             "coalescence": ["sphericity", "farthest_over_req", "aspect_ratio", "kinetic_end_over_max",
                             "mirror_asymmetry_over_dx"],
-            "pinning": ["outcome", "passed", "centre_beyond_edge_over_r0", "kinetic_max_J"]}
+            "pinning": ["outcome", "passed", "front_beyond_edge_over_r0",
+                        "centre_beyond_edge_over_r0", "ejected", "kinetic_J", "kinetic_max_J"]}
     for name, sel in groups.items():
         print(f"\n### {name}\n")
         print(table(sel, keys.get(name, list(sel[0].get("errors", {})))))
@@ -154,8 +155,9 @@ def main(argv=None):
                     "t [s]")
     if "pinning" in groups:
         plot_series(groups["pinning"], args.out, "pinning.png", lambda s, r: r["time"],
-                    ["centre_beyond_edge_over_r0", "kinetic_J"],
-                    ["centre of mass beyond the edge / r0", "kinetic energy [J]"], "t [s]")
+                    ["front_beyond_edge_over_r0", "centre_beyond_edge_over_r0", "kinetic_J"],
+                    ["front beyond the edge / r0", "centre of mass beyond the edge / r0",
+                     "kinetic energy [J]"], "t [s] (body force from 0.05 s)")
 
 
 if __name__ == "__main__":
