@@ -133,8 +133,9 @@ def main(argv=None):
                                 "mirror_asymmetry_over_dx"],
             "coalescence": ["sphericity", "farthest_over_req", "aspect_ratio", "kinetic_end_over_max",
                             "mirror_asymmetry_over_dx"],
-            "pinning": ["outcome", "passed", "front_beyond_edge_over_r0",
-                        "centre_beyond_edge_over_r0", "ejected", "kinetic_J", "kinetic_max_J"]}
+            "pinning": ["outcome", "passed", "liquid_beyond_edge_share",
+                        "front_beyond_edge_over_r0", "centre_beyond_edge_over_r0", "ejected",
+                        "kinetic_J", "kinetic_max_J"]}
     for name, sel in groups.items():
         print(f"\n### {name}\n")
         print(table(sel, keys.get(name, list(sel[0].get("errors", {})))))

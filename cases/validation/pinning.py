@@ -13,7 +13,9 @@ Reference: Gibbs' criterion: the contact line passes the edge only once its angl
 Theta_inf + psi; the thesis found the drop passing for psi = 22.5, 45 and 67.5 degrees and
 pinned at 90 degrees (Theta_inf + psi = 165 degrees is not reached), Fig. 6.21-6.22.
 Reports: the distance of the liquid's most advanced particle beyond the edge and of its centre
-of mass (over r0), whether the centre of mass passed the edge (``passed``), the kinetic energy
+of mass (over r0), the share of the liquid more than h down the second plane from the edge
+(``liquid_beyond_edge_share``), whether the centre of mass passed the edge (``passed``; a
+pinned drop may bulge beyond the edge), the kinetic energy
 against time (monitor) and its value at the end, ejected particles.  ``errors``: 0 when the
 outcome (passed or pinned) is the thesis's for this psi, 1 otherwise.
 
@@ -96,8 +98,12 @@ def build(p):
         c = analysis.centroid(run)
         x = run.x("liquid")
         front = run.max(float(x[:, 0].max()) if len(x) else -np.inf)
+        # down the second plane from the edge, beyond the kernel's reach h of it
+        down = (x[:, 0] - xe) * e2[0] + x[:, 2] * e2[1]
+        beyond = run.sum(int(np.sum(down > hdx * dx))) / max(run.count("liquid"), 1)
         return {"centre_beyond_edge_over_r0": (c[0] - xe) / p.r0,
                 "front_beyond_edge_over_r0": (front + 0.5 * dx - xe) / p.r0,
+                "liquid_beyond_edge_share": beyond,
                 "kinetic_J": analysis.kinetic_energy(run, p.rho, dx)}
 
     def report(run):
