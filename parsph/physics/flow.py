@@ -393,6 +393,7 @@ class IncompressibleFlow(Term):
         self.relative_to_outer = self.pressure_gradient == "outer"
         self.solver = None
         self.interface_terms = []
+        self.sets_p_o = False         # a registered term writes p_o (p_ext): the outer pressure
         self.a_max = float(np.linalg.norm(self.g))
         self.last = {}
         self.last_closed = False
@@ -401,8 +402,10 @@ class IncompressibleFlow(Term):
 
     def add_interface_term(self, term):
         """Register a term whose ``interface(ctx, nb, S, Sl, acc, shared)`` adds surface
-        accelerations to ``acc`` and/or writes ``p_ext`` at r* in every step (module docstring)."""
+        accelerations to ``acc`` and/or writes ``p_ext`` at r* in every step (module docstring);
+        a term that writes ``p_ext`` says so with ``sets_outer_pressure``."""
         self.interface_terms.append(term)
+        self.sets_p_o = self.sets_p_o or bool(getattr(term, "sets_outer_pressure", False))
 
     def initialise(self, particles, scene):
         blocks = particles.owned("block")
@@ -565,9 +568,10 @@ class IncompressibleFlow(Term):
         st["assemble_s"] += info["assemble_s"]
         st["solve_s"] += info["solve_s"]
         ctx.refresh(["p"])
-        # p_out: zero where no term sets p_o (p_ext itself is then zero: no allocation)
+        # p_out: zero unless a term sets p_o (p_ext itself is then zero: no allocation, no
+        # pair loop)
         p_out = p.owned("p_ext")
-        if self.interface_terms:
+        if self.sets_p_o:
             p_out = np.zeros(n)
             if self.relative_to_outer:
                 surface_average(p["x"], p["vol"], p["p_ext"], p["species"], p["shepard"],

@@ -215,6 +215,7 @@ class _Interface(Term):
     material_species = ("liquid", "fluid")   # walls and solids need no sigma
     SHEPARD_SCALING = True   # the (1 + 1/S) factor of Eqs. 6.15 / 6.28 (scene: shepard_scaling)
     steps = False            # the flow calls interface() inside its step (and times it)
+    sets_outer_pressure = False   # writes p_o into p_ext (Eq. 6.16): the flow's outer pressure
 
     def __init__(self, scene):
         super().__init__(scene)
@@ -297,6 +298,7 @@ class YoungLaplace(_Interface):
     # shepard_scaling=False) a cube's corners do not come in (docs/surface_tension.md).
     fields = dict(NORMAL_FIELDS, laplace=(np.float64, 1))
     output = ("curvature", "n_hat", "p_ext")
+    sets_outer_pressure = True
 
     def __init__(self, scene):
         super().__init__(scene)
