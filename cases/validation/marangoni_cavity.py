@@ -34,8 +34,8 @@ liquid moves (reported as the surface gradient against Delta T/L).
 Reports: the y-averaged u_x of the liquid columns at x = L/2 (|x - L/2| < dx) in layers of dx
 against Eq. 6.74 at the particles' own height; the error is the mean over the layers (weighted
 by their particle counts) of |u_SPH - u_exact| / |u_exact(H)| (the thesis's "mean relative
-error" over the depth: relative to u_max, since u_exact passes zero at z = 2H/3); u_x at the surface (the Marangoni layer of the
-column) against -0.1894 m/s; the mean dT/dx of the surface layer against Delta T/L; the final
+error" over the depth: relative to u_max, since u_exact passes zero at z = 2H/3); u_x at the
+surface (the Marangoni layer of the column) against -0.1894 m/s; the mean dT/dx of the surface layer against Delta T/L; the final
 rate of change of the surface speed (steady state).
 Thesis (Fig. 6.23): 1.5 % at L/dx = 80 down to 0.15 % at L/dx = 640.
 Also reported: the Marangoni force per area over the centre half against tau = sigma_T Delta
@@ -169,10 +169,12 @@ def build(p):
         over the layers: a layer that holds a stray particle above the surface in a few
         samples (0.2 particles on average at L/dx = 80, 16 in a full layer) weighs that little."""
         prof = prof[prof[:, 0] > 0]
+        if not len(prof):
+            return float("nan"), float("nan"), prof
         d = np.abs(prof[:, 2] - prof[:, 3]) / abs(u_surface_exact)
-        mean = float(np.sum(prof[:, 0] * d) / np.sum(prof[:, 0])) if len(d) else float("nan")
-        full = prof[:, 0] >= 0.5 * prof[:, 0].max() if len(d) else prof[:, 0] > 0
-        return mean, float(np.max(d[full])) if full.any() else float("nan"), prof
+        count = prof[:, 0]
+        full = count >= 0.5 * count.max()      # the largest error over layers at least half full
+        return float(np.sum(count * d) / np.sum(count)), float(np.max(d[full])), prof
 
     def report(run):
         x, sel = column(run)
