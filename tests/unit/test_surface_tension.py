@@ -207,7 +207,7 @@ def test_uniform_outer_pressure_exerts_no_force():
     the bulk form 4.35 as printed gives the layers under the free surface (S just above 0.95)
     (p_a + p_o) sum_b V_b grad W_ab / rho, outwards and up to 0.35 p_o/(rho h): the push
     that made drops under a Young-Laplace pressure eject particles (docs/surface_tension.md)."""
-    from parsph.physics.flow import pressure_accel, surface_average
+    from parsph.physics.flow import pressure_accel
 
     X, vol, sp, nb, S, _, h = _sphere(8)
     n, rho, po, thr = len(X), np.full(len(X), 1000.0), 20.0, 0.95
@@ -235,7 +235,7 @@ def test_laplace_smoothing_is_an_average_over_the_surface_band():
     band = S <= 0.95
     out = np.zeros(len(X))
     surface_average(X, vol, np.where(band, 3.0, 0.0), sp, S, 0.95, nb.indptr, nb.indices,
-                       h, 3, out)
+                    h, 3, out)
     assert np.allclose(out[band], 3.0)
     inner = ~band
     assert np.allclose(out[inner & (out > 0)], 3.0) and np.sum(inner & (out == 0.0)) > 50
@@ -253,13 +253,11 @@ def test_bad_pressure_gradient_is_refused():
 
 def test_interface_terms_have_their_own_timer(tmp_path):
     """The Young-Laplace term works inside the flow's step; its timer holds that time (at least
-    the time the term counts itself, ``terms.young_laplace.time_s``), and the flow's own
-    seconds exclude it, so that the own seconds of the step's timers add up to the step."""
+    the time the term counts itself, ``terms.young_laplace.time_s``), once per step, and the
+    flow's own seconds exclude it."""
     s = run_case(LAPLACE, MPI.COMM_SELF, out=str(tmp_path), sets={"resolution": 4.0},
                  max_steps=3)
     t = s["timers"][0]
     yl = t["young_laplace"]
     assert yl["calls"] == 3 and yl["seconds"] >= s["terms"]["young_laplace"]["time_s"] > 0
-    inner = sum(t[k]["seconds"] for k in ("young_laplace", "neighbours", "halo") if k in t)
-    assert t["flow"]["own_seconds"] <= t["flow"]["seconds"] - yl["seconds"] + 1e-9
-    assert t["flow"]["own_seconds"] > 0 and inner > 0
+    assert 0 < t["flow"]["own_seconds"] <= t["flow"]["seconds"] - yl["seconds"] + 1e-9

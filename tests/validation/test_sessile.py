@@ -59,8 +59,8 @@ def test_gravity_flattens_the_drop_towards_the_capillary_limit(tmp_path, pc_reus
     measured 0.51 r0 at Bo = 0.01, r0/dx = 8) and stay above half the gravity-dominated limit
     H_inf = 0.27 r0 (Eq. 6.69), on the substrate (no particle below its face).  Measured
     0.23 r0 (14 % below H_inf: the puddle is 1.4 particles high at this resolution);
-    docs/wetting.md has r0/dx = 8 and 12 (5 % and 29 % above H_inf, both still falling slowly
-    at 40-50 ms)."""
+    docs/wetting.md has r0/dx = 8 and 12 (at 100 ms r0/dx = 12 settles 20 % above H_inf; the
+    r0/dx = 8 film keeps spreading through it)."""
     m = _angle(tmp_path, 50.0, bond=10.0)
     assert 0.5 * m["H_inf_over_r0"] < m["H_over_r0"] < 0.45, m
     assert m["lowest_over_dx"] > -0.5, m                  # the wall holds it
