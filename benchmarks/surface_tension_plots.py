@@ -57,7 +57,7 @@ def table(rows, keys):
     for s in rows:
         params = ", ".join(f"{k}={v}" for k, v in sorted(s.get("parameters", {}).items())
                            if k in ("method", "resolution", "L_over_dx", "r0_over_dx", "psi",
-                                    "drops", "contact_angle"))
+                                    "drops", "contact_angle", "shifting"))
         vals = []
         for k in keys:
             v = s.get("errors", {}).get(k, s.get("metrics", {}).get(k))
@@ -100,7 +100,7 @@ def plot_series(rows, out, name, x_of, ys, ylabels, xlabel):
         if not m:
             continue
         label = ", ".join(f"{k}={v}" for k, v in sorted(s.get("parameters", {}).items())
-                          if k in ("method", "resolution", "psi", "drops"))
+                          if k in ("method", "resolution", "psi", "drops", "shifting"))
         t = np.array([x_of(s, r) for r in m])
         for ax, y in zip(axes, ys):
             ax.plot(t, [r[y] for r in m], label=label)

@@ -186,6 +186,9 @@ class Scene:
     ("hydrostatic": the wall rows of Eq. 4.68 with the body force, or "4.68" as printed),
     ``wall_relaxation`` (0.5: wall rows resist liquid entering the wall; 0 = off), ``shifting``
     (particle shifting coefficient A of Lind et al. 2012; 0 = off, the default),
+    ``shifting_surface`` ("fixed": only particles with full support shift; "tangential": the
+    others, at free surfaces, shift along the surface), ``shifting_pairing`` (Lind et al.'s
+    anti-pairing factor R, 0 = off, the default; they use 0.2),
     ``pressure_gradient`` ("outer": where an interface term sets p_o, the bulk gradient 4.35
     takes pressures relative to the p_o of the nearby free surface; "4.35": as printed).
     Heat (physics ``heat``, docs/thermal.md): ``heat_scheme`` ("explicit", Eq. 4.64, or
@@ -228,7 +231,8 @@ class Scene:
                    "checkpoint_every", "checkpoint_wall", "checkpoint_keep", "progress_every",
                    "slab_axis", "rebalance_threshold", "dt", "free_surface_shepard", "max_retries",
                    "viscosity", "wall_pressure", "wall_relaxation", "shifting",
-                   "pressure_gradient", "heat_scheme", "mushy_dT", "dT_control",
+                   "shifting_surface", "shifting_pairing", "pressure_gradient", "heat_scheme",
+                   "mushy_dT", "dT_control",
                    "latent_smoothing", "interface_shepard", "surface_flux", "ambient_T",
                    "ambient_pressure", "ray_density", "laser_mesh_every", "laser_alpha",
                    "laser_optics", "ray_seed", "ray_radius", "laser_shepard", "laser_mesh_radius",
@@ -242,7 +246,7 @@ class Scene:
                  slab_axis=None, rebalance_threshold=0.10, dt=None, gravity=(0.0, 0.0, 0.0),
                  free_surface_shepard=0.95, max_retries=3, viscosity="4.38",
                  wall_pressure="hydrostatic", wall_relaxation=0.5, shifting=0.0,
-                 pressure_gradient="outer",
+                 shifting_surface="fixed", shifting_pairing=0.0, pressure_gradient="outer",
                  heat_scheme="explicit", mushy_dT=2.0, dT_control=None, latent_smoothing="local",
                  interface_shepard=0.95, surface_flux=None, ambient_T=300.0,
                  ambient_pressure=101325.0, lasers=(), ray_density=100.0, laser_mesh_every=5,
@@ -279,6 +283,8 @@ class Scene:
         self.wall_pressure = wall_pressure
         self.wall_relaxation = wall_relaxation
         self.shifting = shifting
+        self.shifting_surface = shifting_surface
+        self.shifting_pairing = shifting_pairing
         self.pressure_gradient = pressure_gradient
         self.heat_scheme = heat_scheme
         self.mushy_dT = mushy_dT

@@ -6,6 +6,12 @@ rho = 1000 kg/m^3, sigma = 0.022 N/m, h = 1.75 dx (the thesis's smaller smoothin
 this case), initial u_x = u0 sin(2 pi x / L) with u0 = 0.171 m/s (6.21).  Re = 18, We = 1.4
 (6.22); t_c = sqrt(rho r0^3 / sigma) = 7.25 ms (6.23).  dx = r0 / ``resolution`` (thesis:
 r0/dx = 21, L/dx = 210, 293,160 particles).
+Particle shifting (not in the thesis; ``shifting`` = 0 switches it off): Lind et al.'s (2012)
+with A = 2, along the surface for particles without full support, and their anti-pairing factor
+R = 0.2.  At r0/dx = 5-7 almost every particle lies within the kernel's reach of the surface,
+and without it the lattice, compressed along the axis where the initial flow converges, pairs
+up (mean nearest-neighbour distance 0.52 dx) and the thread tears at 1.7 t_c
+(docs/validation.md).
 Reference: the tear-off time t/t_c: thesis 3.42, Dai & Schmidt 6.49, Olejnik & Szewc 4.49.
 Measured: the filament radius in slices of width 2 dx along x (largest distance of a slice's
 particle from the axis plus dx/2; slices of one dx empty where the diverging flow stretches the
@@ -27,6 +33,7 @@ PARAMETERS = dict(
     method="young_laplace", resolution=6.0,     # r0 / dx
     L=0.0105, sigma=0.022, eta=0.01, rho=1000.0, u0=0.171, h_over_dx=1.75,
     normal_threshold=0.1, end_time_over_tc=5.0, cfl=0.25, samples_per_tc=20,
+    shifting=2.0, shifting_surface="tangential", shifting_pairing=0.2,
 )
 
 STUDY = {"resolution": [5.0, 7.0]}
@@ -48,7 +55,8 @@ def build(p):
     scene = Scene("plateau_rayleigh", physics=["flow", p.method], dx=dx, h_over_dx=hdx,
                   cfl=p.cfl, end_time=end, output_every=end / 10, periodic=(0,),
                   viscosity="4.41" if p.method == "young_laplace" else "4.38",
-                  normal_threshold=p.normal_threshold,
+                  normal_threshold=p.normal_threshold, shifting=p.shifting,
+                  shifting_surface=p.shifting_surface, shifting_pairing=p.shifting_pairing,
                   domain=((0.0, -nw * dx, -nw * dx), (p.L, nw * dx, nw * dx)),
                   monitor_every=tc / p.samples_per_tc)
     k = 2 * math.pi / p.L

@@ -11,6 +11,8 @@ they return values for the owned particles only.  ``h`` is the smoothing length 
 * :func:`concentration_gradient` grad C_a = sum_b V_b grad W_ab over the neighbours a mode
                               selects (all, liquid, or solid and wall): particle shifting's
                               grad C and, negated, the interface normals of Eqs. 6.4, 6.31, 6.33
+* :func:`smooth_normals`      the Shepard-smoothed, thresholded unit normals of Eqs. 6.5-6.6
+* :func:`shifting_gradient`   grad C with Monaghan's anti-pairing factor (Lind et al. 2012)
 * :func:`gradient`            grad Phi_a = sum_b V_b (Phi_b - Phi_a) L_a grad W_ab (Eqs. 4.13, 4.26;
                               the difference form with V_b = m_b/rho_b, which equals Eq. 4.13's
                               m_b/rho_a at uniform density and is what makes L exact)
@@ -30,6 +32,8 @@ gradient of a linear field is exact on any particle arrangement, free surfaces i
 Where the moment matrix is singular (fewer than four non-coplanar neighbours) L is the
 identity.
 """
+import math
+
 import numpy as np
 
 from ..jit import njit, prange
@@ -112,6 +116,86 @@ def concentration_gradient(x, vol, species, mode, liquid_only, indptr, indices, 
                 if r == 0.0:
                     continue
                 c = vol[j] * dw(r, h, a) / r
+                g0 += c * d0
+                g1 += c * d1
+                g2 += c * d2
+        out[i, 0] = g0
+        out[i, 1] = g1
+        out[i, 2] = g2
+
+
+@njit(parallel=True)
+def smooth_normals(x, vol, species, nraw, mode, eps, indptr, indices, h, dim, nhat, nmag):
+    """n~_a = (1/S_a) sum_b V_b n_b W_ab over the neighbours ``mode`` selects, self included,
+    with S_a the Shepard sum over the same set (Eqs. 6.5, 6.32, 6.34); for liquid rows.
+    ``nmag`` = |n~_a| where it exceeds ``eps`` (else 0, the normal is discarded) and ``nhat`` the
+    unit normal there (Eq. 6.6; zero where discarded)."""
+    n = indptr.shape[0] - 1
+    a = alpha(h, dim)
+    w0 = w(0.0, h, a)
+    for i in prange(n):
+        nhat[i, 0] = 0.0
+        nhat[i, 1] = 0.0
+        nhat[i, 2] = 0.0
+        nmag[i] = 0.0
+        if species[i] != 0:
+            continue
+        s = 0.0
+        g0 = 0.0
+        g1 = 0.0
+        g2 = 0.0
+        if counts(mode, species[i]):
+            s = vol[i] * w0
+            g0 = s * nraw[i, 0]
+            g1 = s * nraw[i, 1]
+            g2 = s * nraw[i, 2]
+        for q in range(indptr[i], indptr[i + 1]):
+            j = indices[q]
+            if not counts(mode, species[j]):
+                continue
+            d0, d1, d2, r = separation(x, i, j)
+            c = vol[j] * w(r, h, a)
+            s += c
+            g0 += c * nraw[j, 0]
+            g1 += c * nraw[j, 1]
+            g2 += c * nraw[j, 2]
+        if s <= 0.0:
+            continue
+        g0 /= s
+        g1 /= s
+        g2 /= s
+        m = math.sqrt(g0 * g0 + g1 * g1 + g2 * g2)
+        if m > eps:
+            nmag[i] = m
+            nhat[i, 0] = g0 / m
+            nhat[i, 1] = g1 / m
+            nhat[i, 2] = g2 / m
+
+
+@njit(parallel=True)
+def shifting_gradient(x, vol, species, mode, indptr, indices, h, dim, dx, R, out):
+    """sum_b V_b (1 + R (W_ab / W(dx))^4) grad_a W_ab over the neighbours ``mode`` selects,
+    for liquid rows (others zero): Lind et al.'s (2012) concentration gradient with the
+    anti-pairing factor of Monaghan (2000) that they add to the shifting (R = 0.2); R = 0 is
+    :func:`concentration_gradient`."""
+    n = indptr.shape[0] - 1
+    a = alpha(h, dim)
+    w_dx = w(dx, h, a)
+    for i in prange(n):
+        g0 = 0.0
+        g1 = 0.0
+        g2 = 0.0
+        if species[i] == 0:
+            for q in range(indptr[i], indptr[i + 1]):
+                j = indices[q]
+                if not counts(mode, species[j]):
+                    continue
+                d0, d1, d2, r = separation(x, i, j)
+                if r == 0.0:
+                    continue
+                f = w(r, h, a) / w_dx
+                f = f * f
+                c = vol[j] * (1.0 + R * f * f) * dw(r, h, a) / r
                 g0 += c * d0
                 g1 += c * d1
                 g2 += c * d2

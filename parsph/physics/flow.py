@@ -38,7 +38,9 @@ Predictor-corrector step (Eqs. 4.58-4.61):
   liquid at rest stays at rest; "4.68" gives the rows as printed.  ``wall_relaxation`` (0.5)
   makes wall rows resist liquid that comes closer than the lattice spacing.
 * Particle shifting (``shifting`` = A, default 0 = off as in the thesis): delta r = -A h |u|_max
-  dt grad C after Lind et al. (2012), for particles with full kernel support.
+  dt grad C after Lind et al. (2012), for particles with full kernel support; with
+  ``shifting_surface`` "tangential" the others move along the surface, ``shifting_pairing``
+  (R, default 0) adds Lind et al.'s anti-pairing factor (see ``_shift``).
 * Time step (4.66): 0.25 min(sqrt(h/|a|), h/|u|, h^2 rho/(2 eta), 2h/sqrt(max|p|/rho)) over
   liquid particles (the factor is the scene's ``cfl``; the last limit is not in the thesis:
   it keeps the pressure stiffness of Eq. 4.35 stable, see ``dt_limit``).
@@ -61,7 +63,8 @@ import numpy as np
 
 from ..errors import InputError, SimulationError
 from ..jit import njit, prange
-from ..kernels.operators import NEIGHBOURS_ALL, concentration_gradient, f_ab
+from ..kernels.operators import (NEIGHBOURS_ALL, NEIGHBOURS_LIQUID, concentration_gradient,
+                                 f_ab, shifting_gradient, smooth_normals)
 from ..kernels.wendland import alpha, dw, separation, w
 from ..scene import SPECIES
 from ..solvers.csr import compact, merge_row
@@ -389,6 +392,12 @@ class IncompressibleFlow(Term):
         self.hydrostatic_walls = getattr(scene, "wall_pressure", "hydrostatic") == "hydrostatic"
         self.wall_relaxation = float(getattr(scene, "wall_relaxation", 0.5))
         self.shifting = float(getattr(scene, "shifting", 0.0))
+        self.shifting_surface = getattr(scene, "shifting_surface", "fixed")
+        self.shifting_pairing = float(getattr(scene, "shifting_pairing", 0.0))
+        self.dx = float(scene.dx)
+        if self.shifting > 0 and self.shifting_surface == "tangential":
+            # the liquid normals of the tangential shift (their ghosts are smoothed over)
+            self.fields = dict(type(self).fields, shift_n=(np.float64, 3))
         self.pressure_gradient = getattr(scene, "pressure_gradient", "outer")
         self.relative_to_outer = self.pressure_gradient == "outer"
         self.solver = None
@@ -434,6 +443,13 @@ class IncompressibleFlow(Term):
             raise InputError("wall_relaxation", "a number in [0, 1]", self.wall_relaxation)
         if not (np.isfinite(self.shifting) and 0.0 <= self.shifting <= 6.0):
             raise InputError("shifting", "Lind's coefficient A in [0, 6] (0 = off)", self.shifting)
+        if self.shifting_surface not in ("fixed", "tangential"):
+            raise InputError("shifting_surface", "'fixed' (the default: particles without full "
+                             "support keep their place) or 'tangential' (they move along the "
+                             "surface)", repr(self.shifting_surface))
+        if not (np.isfinite(self.shifting_pairing) and 0.0 <= self.shifting_pairing <= 1.0):
+            raise InputError("shifting_pairing", "the anti-pairing factor R in [0, 1] (0 = off; "
+                             "Lind et al. use 0.2)", self.shifting_pairing)
         if not 0.0 < self.thr < 1.5:
             raise InputError("free_surface_shepard", "a Shepard threshold between 0 and 1.5",
                              self.thr)
@@ -594,20 +610,41 @@ class IncompressibleFlow(Term):
     def _shift(self, ctx, p, nb, liquid, S, dt):
         """Particle shifting after Lind et al. (2012), not in the thesis: delta r = -D grad C
         with D = A h |u|_max dt (A = the scene's ``shifting``, |u|_max the largest liquid speed)
-        and grad C = sum_b V_b grad W_ab over liquid and wall neighbours.  It keeps a sheared
-        lattice from buckling (the Poiseuille channel goes unstable at t = 32 s without it,
-        docs/flow.md).  Only particles with full support move (S_a above 0.99 of the lattice
-        value): a free surface and the layers below it keep their positions."""
+        and grad C = sum_b V_b (1 + R (W_ab/W(dx))^4) grad W_ab over liquid and wall
+        neighbours (R = ``shifting_pairing``, Monaghan's anti-pairing factor that Lind et al.
+        add; 0 by default).  It keeps a sheared lattice from buckling (the Poiseuille channel
+        goes unstable at t = 32 s without it, docs/flow.md).  Particles with full support
+        (S_a above 0.99 of the lattice value) move by the whole delta r.  The others, a free
+        surface and the layers below it, keep their positions (``shifting_surface`` "fixed")
+        or move along the surface ("tangential", Lind et al.'s free-surface treatment): the
+        component of delta r along their Shepard-smoothed liquid normal n~ (Eqs. 6.4-6.5,
+        without a threshold) is removed, so that the surface neither moves out nor in."""
         ctx.refresh(["x"])
         n = p.n_own
         grad = np.empty((n, 3))
-        concentration_gradient(p["x"], p["vol"], p["species"], NEIGHBOURS_ALL, True, nb.indptr,
-                               nb.indices, ctx.h, ctx.dim, grad)
+        shifting_gradient(p["x"], p["vol"], p["species"], NEIGHBOURS_ALL, nb.indptr, nb.indices,
+                          ctx.h, ctx.dim, self.dx, self.shifting_pairing, grad)
         u = p.owned("u")
         local = float(np.max(np.linalg.norm(u[liquid], axis=1))) if liquid.any() else 0.0
         umax = ctx.reduce.max(local)
+        D = self.shifting * ctx.h * umax * dt
         bulk = liquid & full_support(S, self.s_lattice)
-        p.owned("x")[bulk] -= self.shifting * ctx.h * umax * dt * grad[bulk]
+        x = p.owned("x")
+        if self.shifting_surface == "tangential":
+            nraw = p["shift_n"]
+            concentration_gradient(p["x"], p["vol"], p["species"], NEIGHBOURS_LIQUID, True,
+                                   nb.indptr, nb.indices, ctx.h, ctx.dim, nraw[:n])
+            np.negative(nraw[:n], out=nraw[:n])                                      # (6.4)
+            ctx.refresh(["shift_n"])
+            nhat = np.empty((n, 3))
+            nmag = np.empty(n)
+            smooth_normals(p["x"], p["vol"], p["species"], nraw, NEIGHBOURS_LIQUID, 0.0,
+                           nb.indptr, nb.indices, ctx.h, ctx.dim, nhat, nmag)        # (6.5)
+            edge = liquid & ~bulk & (nmag > 0)
+            g = grad[edge]
+            t = nhat[edge]
+            x[edge] -= D * (g - np.sum(g * t, axis=1)[:, None] * t)
+        x[bulk] -= D * grad[bulk]
 
     def state(self):
         return {"a_max": self.a_max}

@@ -43,8 +43,7 @@ import numpy as np
 from ..errors import InputError
 from ..jit import njit, prange
 from ..kernels.operators import (NEIGHBOURS_ALL, NEIGHBOURS_LIQUID,  # noqa: F401 (re-exported)
-                                 NEIGHBOURS_SOLID, _inv3, concentration_gradient)
-from ..kernels.operators import counts as _counts
+                                 NEIGHBOURS_SOLID, _inv3, concentration_gradient, smooth_normals)
 from ..kernels.wendland import alpha, dw, separation, w
 from ..scene import SPECIES
 from .flow import surface_average
@@ -63,54 +62,6 @@ def raw_normals(x, vol, species, mode, liquid_only, indptr, indices, h, dim, out
     only liquid rows are computed (the others are zero)."""
     concentration_gradient(x, vol, species, mode, liquid_only, indptr, indices, h, dim, out)
     np.negative(out, out=out)
-
-
-@njit(parallel=True)
-def smooth_normals(x, vol, species, nraw, mode, eps, indptr, indices, h, dim, nhat, nmag):
-    """n~_a = (1/S_a) sum_b V_b n_b W_ab over the neighbours ``mode`` selects, self included,
-    with S_a the Shepard sum over the same set (Eqs. 6.5, 6.32, 6.34); for liquid rows.
-    ``nmag`` = |n~_a| where it exceeds ``eps`` (else 0, the normal is discarded) and ``nhat`` the
-    unit normal there (Eq. 6.6; zero where discarded)."""
-    n = indptr.shape[0] - 1
-    a = alpha(h, dim)
-    w0 = w(0.0, h, a)
-    for i in prange(n):
-        nhat[i, 0] = 0.0
-        nhat[i, 1] = 0.0
-        nhat[i, 2] = 0.0
-        nmag[i] = 0.0
-        if species[i] != 0:
-            continue
-        s = 0.0
-        g0 = 0.0
-        g1 = 0.0
-        g2 = 0.0
-        if _counts(mode, species[i]):
-            s = vol[i] * w0
-            g0 = s * nraw[i, 0]
-            g1 = s * nraw[i, 1]
-            g2 = s * nraw[i, 2]
-        for q in range(indptr[i], indptr[i + 1]):
-            j = indices[q]
-            if not _counts(mode, species[j]):
-                continue
-            d0, d1, d2, r = separation(x, i, j)
-            c = vol[j] * w(r, h, a)
-            s += c
-            g0 += c * nraw[j, 0]
-            g1 += c * nraw[j, 1]
-            g2 += c * nraw[j, 2]
-        if s <= 0.0:
-            continue
-        g0 /= s
-        g1 /= s
-        g2 /= s
-        m = math.sqrt(g0 * g0 + g1 * g1 + g2 * g2)
-        if m > eps:
-            nmag[i] = m
-            nhat[i, 0] = g0 / m
-            nhat[i, 1] = g1 / m
-            nhat[i, 2] = g2 / m
 
 
 @njit(inline="always")

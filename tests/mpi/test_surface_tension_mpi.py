@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 from mpi4py import MPI
 
+from parsph.api import run_case
 from tests.helpers import ROOT, by_gid, latest, one_and_two
 
 LAPLACE = ROOT / "cases" / "validation" / "laplace_drop.py"
@@ -60,3 +61,29 @@ def test_wetting_and_marangoni_one_vs_two_ranks(shared_tmp, case, sets, fields):
         scale = np.abs(a).max()
         assert scale > 0, name                       # not a trivial comparison
         assert np.abs(a - b).max() < 1e-6 * scale, name
+
+
+JET = ROOT / "cases" / "validation" / "plateau_rayleigh.py"
+
+
+@pytest.mark.mpi(min_size=2)
+@pytest.mark.timeout(300, method="thread")
+def test_tangential_shifting_one_vs_two_ranks(shared_tmp):
+    """The Plateau-Rayleigh jet (r0/dx = 5, periodic along the slab axis) with its particle
+    shifting along the surface for 8 steps: the shift's liquid normals are smoothed over ghost
+    values (``shift_n`` refreshed) and |u|_max is a reduction.  A missing ghost would move a
+    particle by a share of the shift, which moves particles by more than 1e-3 dx in these
+    steps (checked against the run without it); the solver's tolerance leaves 1e-9 dx."""
+    tmp = shared_tmp / "jet"
+    _, s2 = one_and_two(JET, tmp, {"resolution": 5.0}, max_steps=8)
+    if MPI.COMM_WORLD.rank != 0:
+        return
+    assert min(s2["decomposition"]["owned"]) > 0
+    dx = 1.05e-3 / 5
+    run_case(JET, MPI.COMM_SELF, out=str(tmp / "unshifted"),
+             sets={"resolution": 5.0, "shifting": 0.0}, max_steps=8)
+    x1, = by_gid(latest(tmp, "one"), "x")
+    x2, = by_gid(latest(tmp, "two"), "x")
+    x0, = by_gid(latest(tmp, "unshifted"), "x")
+    assert np.abs(x1 - x0).max() > 1e-3 * dx          # the shift moved particles
+    assert np.abs(x1 - x2).max() < 1e-6 * dx

@@ -16,9 +16,11 @@ not clump: the mean distance of a particle to its nearest neighbour stays above 
 the lattice; disordered drops that kept their volume measured 0.78-0.83 dx).  With the
 Young-Laplace pressure this holds since the bulk pressure gradient is taken relative to the
 free surface's p_o and p_o is averaged over the surface band (measured: cube 0.85 dx at 0.01 s,
-coalescence 0.78 dx at 0.02 s; with the thesis's printed forms 0.69 and 0.56).  The CSF cube
-and the Plateau-Rayleigh jet still clump (docs/validation.md): those checks are expected
-failures (strict: they report when a fix makes them pass).
+coalescence 0.78 dx at 0.02 s; with the thesis's printed forms 0.69 and 0.56).  The
+Plateau-Rayleigh jet (r0/dx = 5, almost all of it within the kernel's reach of the surface)
+holds since its case shifts the particles along the surface (measured 0.83 dx at 4.5 t_c;
+0.52 without shifting).  The CSF cube still clumps (docs/validation.md): that check is an
+expected failure (strict: it reports when a fix makes it pass).
 """
 import csv
 import math
@@ -32,7 +34,6 @@ from tests.helpers import ROOT
 
 CUBE = ROOT / "cases" / "validation" / "cube_relaxation.py"
 JET = ROOT / "cases" / "validation" / "plateau_rayleigh.py"
-CLUMPING = pytest.mark.xfail(strict=True, reason="free-surface layers clump (docs/validation.md)")
 
 
 def converged_every_step(out):
@@ -66,8 +67,8 @@ def coalescence(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def jet(tmp_path_factory):
-    """r0/dx = 5 through t = 4.5 t_c: the thread tears (measured at 1.76 t_c) and the run goes
-    on with two drops."""
+    """r0/dx = 5 through t = 4.5 t_c with the case's particle shifting: the thread tears
+    (measured at 4.06 t_c) and the run goes on with two drops."""
     out = tmp_path_factory.mktemp("jet")
     s = run_case(JET, MPI.COMM_SELF, out=str(out), sets={"resolution": 5, "end_time_over_tc": 4.5})
     return s, out
@@ -117,14 +118,16 @@ def test_plateau_rayleigh_through_tear_off(jet):
     r0 = 0.1 * L
     m = s["metrics"]
     # tears within the run, and not within the first t_c, which the initial velocity needs to
-    # draw a neck (measured 1.76 t_c; 3.3 with the printed gradient 4.35; docs/validation.md)
+    # draw a neck (measured 4.06 t_c; 1.76 without shifting; docs/validation.md)
     assert m["torn"] == 1 and 1.0 < m["tear_off_t_over_tc"] < 4.5
     assert m["ejected_radially"] == 0 and m["liquid_particles"] == 4000
     ke0 = 0.5 * rho * math.pi * r0 ** 2 * L * u0 ** 2 / 2           # <u_x^2> = u0^2 / 2
     assert m["kinetic_max_J"] < ke0 + sigma * 2 * math.pi * r0 * L
-    assert m["centre_drift_yz_over_dx"] < 1e-3
+    # the scheme is symmetric about the axis; with the shift the centre drifts further
+    # (measured 0.008 dx at 5 t_c, 2e-8 dx without shifting; docs/validation.md), while a
+    # one-sided error (a ghost, a sign) would move it by a sizeable part of dx
+    assert m["centre_drift_yz_over_dx"] < 0.05
 
 
-@CLUMPING
 def test_plateau_rayleigh_keeps_its_volume(jet):
     assert jet[0]["metrics"]["spacing_mean_over_dx"] > 0.7

@@ -12,6 +12,7 @@ from tests.helpers import ROOT
 
 LAPLACE = ROOT / "cases" / "validation" / "laplace_drop.py"
 OSC = ROOT / "cases" / "validation" / "drop_oscillation.py"
+JET = ROOT / "cases" / "validation" / "plateau_rayleigh.py"
 
 
 @pytest.mark.parametrize("method, scaling, bound, spacing", [
@@ -61,3 +62,16 @@ def test_pairwise_tension_oscillation_gives_its_calibrated_sigma(tmp_path):
     ratio = s["metrics"]["sigma_from_omega"] / 0.01
     assert 0.4 < ratio < 0.8, ratio
     assert s["terms"]["flow"]["retries"] == 0
+
+
+def test_plateau_rayleigh_tear_off_time(tmp_path):
+    """r0/dx = 5 (4,000 particles) to 4.5 t_c with the case's particle shifting: the thread
+    tears at t/t_c within 25 % of the thesis's 3.42 and within 20 % of Olejnik & Szewc's SPH
+    value 4.49.  Measured 4.06 (18.8 % and 9.5 %; 3.71 at r0/dx = 7); without shifting it tore
+    at 1.76, where the bounds fail (docs/validation.md)."""
+    s = run_case(JET, MPI.COMM_SELF, out=str(tmp_path),
+                 sets={"resolution": 5.0, "end_time_over_tc": 4.5})
+    assert s["metrics"]["torn"] == 1
+    e = s["errors"]
+    assert e["tear_off_vs_thesis"] < 0.25, e
+    assert e["tear_off_vs_olejnik_szewc"] < 0.20, e
