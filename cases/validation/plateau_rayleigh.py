@@ -10,8 +10,8 @@ Particle shifting (not in the thesis; ``shifting`` = 0 switches it off): Lind et
 with A = 2, along the surface for particles without full support, and their anti-pairing factor
 R = 0.2.  At r0/dx = 5-7 almost every particle lies within the kernel's reach of the surface,
 and without it the lattice, compressed along the axis where the initial flow converges, pairs
-up (mean nearest-neighbour distance 0.52 dx) and the thread tears at 1.7 t_c
-(docs/validation.md).
+up (mean nearest-neighbour distance 0.52 dx) and falls apart into discs at 1.7 t_c; with it
+the thread tears at 4.06 / 3.71 / 3.55 t_c at r0/dx = 5 / 7 / 10 (docs/validation.md).
 Reference: the tear-off time t/t_c: thesis 3.42, Dai & Schmidt 6.49, Olejnik & Szewc 4.49.
 Measured: the filament radius in slices of width 2 dx along x (largest distance of a slice's
 particle from the axis plus dx/2; slices of one dx empty where the diverging flow stretches the
