@@ -98,11 +98,13 @@ def counts(mode, species_j):
 
 
 @njit(parallel=True)
-def concentration_gradient(x, vol, species, mode, liquid_only, indptr, indices, h, dim, out):
-    """grad C_a = sum_b V_b grad_a W_ab over the neighbours ``mode`` selects into ``out``
-    (owned rows); with ``liquid_only`` only liquid rows are computed (the others are zero)."""
+def _concentration_gradient(x, vol, species, mode, liquid_only, indptr, indices, h, dim, dx, R,
+                            out):
+    """The loop behind :func:`concentration_gradient` and :func:`shifting_gradient`: each term
+    V_b grad_a W_ab weighted by 1 + R (W_ab / W(dx))^4 where R > 0."""
     n = indptr.shape[0] - 1
     a = alpha(h, dim)
+    w_dx = w(dx, h, a) if R > 0.0 else 1.0
     for i in prange(n):
         g0 = 0.0
         g1 = 0.0
@@ -115,13 +117,26 @@ def concentration_gradient(x, vol, species, mode, liquid_only, indptr, indices, 
                 d0, d1, d2, r = separation(x, i, j)
                 if r == 0.0:
                     continue
-                c = vol[j] * dw(r, h, a) / r
+                if R > 0.0:
+                    f = w(r, h, a) / w_dx
+                    f = f * f
+                    c = vol[j] * (1.0 + R * f * f) * dw(r, h, a) / r
+                else:
+                    c = vol[j] * dw(r, h, a) / r
                 g0 += c * d0
                 g1 += c * d1
                 g2 += c * d2
         out[i, 0] = g0
         out[i, 1] = g1
         out[i, 2] = g2
+
+
+@njit
+def concentration_gradient(x, vol, species, mode, liquid_only, indptr, indices, h, dim, out):
+    """grad C_a = sum_b V_b grad_a W_ab over the neighbours ``mode`` selects into ``out``
+    (owned rows); with ``liquid_only`` only liquid rows are computed (the others are zero)."""
+    _concentration_gradient(x, vol, species, mode, liquid_only, indptr, indices, h, dim, 1.0,
+                            0.0, out)
 
 
 @njit(parallel=True)
@@ -172,36 +187,13 @@ def smooth_normals(x, vol, species, nraw, mode, eps, indptr, indices, h, dim, nh
             nhat[i, 2] = g2 / m
 
 
-@njit(parallel=True)
+@njit
 def shifting_gradient(x, vol, species, mode, indptr, indices, h, dim, dx, R, out):
     """sum_b V_b (1 + R (W_ab / W(dx))^4) grad_a W_ab over the neighbours ``mode`` selects,
     for liquid rows (others zero): Lind et al.'s (2012) concentration gradient with the
     anti-pairing factor of Monaghan (2000) that they add to the shifting (R = 0.2); R = 0 is
     :func:`concentration_gradient`."""
-    n = indptr.shape[0] - 1
-    a = alpha(h, dim)
-    w_dx = w(dx, h, a)
-    for i in prange(n):
-        g0 = 0.0
-        g1 = 0.0
-        g2 = 0.0
-        if species[i] == 0:
-            for q in range(indptr[i], indptr[i + 1]):
-                j = indices[q]
-                if not counts(mode, species[j]):
-                    continue
-                d0, d1, d2, r = separation(x, i, j)
-                if r == 0.0:
-                    continue
-                f = w(r, h, a) / w_dx
-                f = f * f
-                c = vol[j] * (1.0 + R * f * f) * dw(r, h, a) / r
-                g0 += c * d0
-                g1 += c * d1
-                g2 += c * d2
-        out[i, 0] = g0
-        out[i, 1] = g1
-        out[i, 2] = g2
+    _concentration_gradient(x, vol, species, mode, True, indptr, indices, h, dim, dx, R, out)
 
 
 @njit
