@@ -11,6 +11,7 @@ they return values for the owned particles only.  ``h`` is the smoothing length 
 * :func:`concentration_gradient` grad C_a = sum_b V_b grad W_ab over the neighbours a mode
                               selects (all, liquid, or solid and wall): particle shifting's
                               grad C and, negated, the interface normals of Eqs. 6.4, 6.31, 6.33
+* :func:`raw_normals`         -grad C, the interface normals of Eqs. 6.4, 6.31, 6.33
 * :func:`smooth_normals`      the Shepard-smoothed, thresholded unit normals of Eqs. 6.5-6.6
 * :func:`shifting_gradient`   grad C with Monaghan's anti-pairing factor (Lind et al. 2012)
 * :func:`gradient`            grad Phi_a = sum_b V_b (Phi_b - Phi_a) L_a grad W_ab (Eqs. 4.13, 4.26;
@@ -137,6 +138,14 @@ def concentration_gradient(x, vol, species, mode, liquid_only, indptr, indices, 
     (owned rows); with ``liquid_only`` only liquid rows are computed (the others are zero)."""
     _concentration_gradient(x, vol, species, mode, liquid_only, indptr, indices, h, dim, 1.0,
                             0.0, out)
+
+
+def raw_normals(x, vol, species, mode, liquid_only, indptr, indices, h, dim, out):
+    """n_a = -sum_b V_b grad W_ab over the neighbours ``mode`` selects (Eqs. 6.4, 6.31, 6.33):
+    the negated :func:`~parsph.kernels.operators.concentration_gradient`; with ``liquid_only``
+    only liquid rows are computed (the others are zero)."""
+    concentration_gradient(x, vol, species, mode, liquid_only, indptr, indices, h, dim, out)
+    np.negative(out, out=out)
 
 
 @njit(parallel=True)

@@ -63,8 +63,8 @@ import numpy as np
 
 from ..errors import InputError, SimulationError
 from ..jit import njit, prange
-from ..kernels.operators import (NEIGHBOURS_ALL, NEIGHBOURS_LIQUID, concentration_gradient,
-                                 f_ab, shifting_gradient, smooth_normals)
+from ..kernels.operators import (NEIGHBOURS_ALL, NEIGHBOURS_LIQUID, f_ab, raw_normals,
+                                 shifting_gradient, smooth_normals)
 from ..kernels.wendland import alpha, dw, separation, w
 from ..scene import SPECIES
 from ..solvers.csr import compact, merge_row
@@ -632,9 +632,8 @@ class IncompressibleFlow(Term):
         x = p.owned("x")
         if self.shifting_surface == "tangential":
             nraw = p["shift_n"]
-            concentration_gradient(p["x"], p["vol"], p["species"], NEIGHBOURS_LIQUID, True,
-                                   nb.indptr, nb.indices, ctx.h, ctx.dim, nraw[:n])
-            np.negative(nraw[:n], out=nraw[:n])                                      # (6.4)
+            raw_normals(p["x"], p["vol"], p["species"], NEIGHBOURS_LIQUID, True, nb.indptr,
+                        nb.indices, ctx.h, ctx.dim, nraw[:n])                         # (6.4)
             ctx.refresh(["shift_n"])
             nhat = np.empty((n, 3))
             nmag = np.empty(n)

@@ -43,7 +43,7 @@ import numpy as np
 from ..errors import InputError
 from ..jit import njit, prange
 from ..kernels.operators import (NEIGHBOURS_ALL, NEIGHBOURS_LIQUID,  # noqa: F401 (re-exported)
-                                 NEIGHBOURS_SOLID, _inv3, concentration_gradient, smooth_normals)
+                                 NEIGHBOURS_SOLID, _inv3, raw_normals, smooth_normals)
 from ..kernels.wendland import alpha, dw, separation, w
 from ..scene import SPECIES
 from .flow import surface_average
@@ -54,14 +54,6 @@ LIQUID = SPECIES["liquid"]
 NORMAL_FIELDS = {"n_raw": (np.float64, 3), "n_hat": (np.float64, 3), "n_mag": (np.float64, 1),
                  "curvature": (np.float64, 1), "shepard_n": (np.float64, 1)}
 
-
-
-def raw_normals(x, vol, species, mode, liquid_only, indptr, indices, h, dim, out):
-    """n_a = -sum_b V_b grad W_ab over the neighbours ``mode`` selects (Eqs. 6.4, 6.31, 6.33):
-    the negated :func:`~parsph.kernels.operators.concentration_gradient`; with ``liquid_only``
-    only liquid rows are computed (the others are zero)."""
-    concentration_gradient(x, vol, species, mode, liquid_only, indptr, indices, h, dim, out)
-    np.negative(out, out=out)
 
 
 @njit(inline="always")

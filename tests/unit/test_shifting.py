@@ -13,7 +13,7 @@ import pytest
 from parsph import Box, Scene, materials
 from parsph.errors import InputError
 from parsph.kernels.neighbours import NeighbourList
-from parsph.kernels.operators import NEIGHBOURS_LIQUID, concentration_gradient, smooth_normals
+from parsph.kernels.operators import NEIGHBOURS_LIQUID, raw_normals, smooth_normals
 from parsph.particles import Particles
 from parsph.physics.flow import IncompressibleFlow, full_support, lattice_shepard, shepard_split
 
@@ -51,10 +51,10 @@ def shift(x0, **settings):
                           reduce=SimpleNamespace(max=lambda v: v))
     flow._shift(ctx, p, nb, np.ones(n, bool), S, dt=1e-4)
     nraw = np.empty((n, 3))
-    concentration_gradient(x0, p["vol"], p["species"], NEIGHBOURS_LIQUID, True, nb.indptr,
-                           nb.indices, h, 3, nraw)
+    raw_normals(x0, p["vol"], p["species"], NEIGHBOURS_LIQUID, True, nb.indptr, nb.indices, h, 3,
+                nraw)
     nhat, nmag = np.empty((n, 3)), np.empty(n)
-    smooth_normals(x0, p["vol"], p["species"], -nraw, NEIGHBOURS_LIQUID, 0.0, nb.indptr,
+    smooth_normals(x0, p["vol"], p["species"], nraw, NEIGHBOURS_LIQUID, 0.0, nb.indptr,
                    nb.indices, h, 3, nhat, nmag)
     return p.owned("x").copy(), full_support(S, lattice_shepard(HDX)), nhat
 
