@@ -33,7 +33,6 @@ from parsph.api import run_case
 from tests.helpers import ROOT
 
 CUBE = ROOT / "cases" / "validation" / "cube_relaxation.py"
-JET = ROOT / "cases" / "validation" / "plateau_rayleigh.py"
 
 
 def converged_every_step(out):
@@ -66,12 +65,9 @@ def coalescence(tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
-def jet(tmp_path_factory):
-    """r0/dx = 5 through t = 4.5 t_c with the case's particle shifting: the thread tears
-    (measured at 4.06 t_c) and the run goes on with two drops."""
-    out = tmp_path_factory.mktemp("jet")
-    s = run_case(JET, MPI.COMM_SELF, out=str(out), sets={"resolution": 5, "end_time_over_tc": 4.5})
-    return s, out
+def jet(plateau_rayleigh_jet):
+    """r0/dx = 5 through t = 4.5 t_c (tests/conftest.py, shared with the tear-off validation)."""
+    return plateau_rayleigh_jet
 
 
 def test_cube_relaxes_without_blowing_up(cube):

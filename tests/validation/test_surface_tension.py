@@ -12,7 +12,6 @@ from tests.helpers import ROOT
 
 LAPLACE = ROOT / "cases" / "validation" / "laplace_drop.py"
 OSC = ROOT / "cases" / "validation" / "drop_oscillation.py"
-JET = ROOT / "cases" / "validation" / "plateau_rayleigh.py"
 
 
 @pytest.mark.parametrize("method, scaling, bound, spacing", [
@@ -64,13 +63,13 @@ def test_pairwise_tension_oscillation_gives_its_calibrated_sigma(tmp_path):
     assert s["terms"]["flow"]["retries"] == 0
 
 
-def test_plateau_rayleigh_tear_off_time(tmp_path):
+def test_plateau_rayleigh_tear_off_time(plateau_rayleigh_jet):
     """r0/dx = 5 (4,000 particles) to 4.5 t_c with the case's particle shifting: the thread
     tears at t/t_c within 25 % of the thesis's 3.42 and within 20 % of Olejnik & Szewc's SPH
     value 4.49.  Measured 4.06 (18.8 % and 9.5 %; 3.71 at r0/dx = 7); without shifting it tore
-    at 1.76, where the bounds fail (docs/validation.md)."""
-    s = run_case(JET, MPI.COMM_SELF, out=str(tmp_path),
-                 sets={"resolution": 5.0, "end_time_over_tc": 4.5})
+    at 1.76, where the bounds fail (docs/validation.md).  The run is the stability suite's
+    (tests/conftest.py)."""
+    s = plateau_rayleigh_jet[0]
     assert s["metrics"]["torn"] == 1
     e = s["errors"]
     assert e["tear_off_vs_thesis"] < 0.25, e
