@@ -220,11 +220,15 @@ class Scene:
     scaled by the layer's particles per area; "1/dx" as printed in Eq. 6.56),
     ``shepard_scaling`` (the (1 + 1/S) of Eqs. 6.15 and 6.28, True by default; False: 2 as in
     Eqs. 6.2 and 6.27), ``laplace_smoothing`` (True: the Young-Laplace p_o averaged over the
-    free-surface band; False: per particle as in Eq. 6.16).
+    free-surface band; False: per particle as in Eq. 6.16; also for ``csf_force="boundary"``),
+    ``csf_force`` ("body": the CSF force of Eq. 6.28 on the particles with a kept normal, as the
+    thesis; "boundary": its normal part as the free-surface rows' p_o, see
+    :class:`parsph.physics.surface_tension.CSF`).
     Time series: ``monitor`` (None, or a function ``(run) -> {name: number}`` evaluated on every
-    rank after a step, as a case's ``report``; its rows go to ``<out>/monitor.csv`` and to
-    ``run.monitor`` in the report) every ``monitor_every`` seconds of simulated time (0: every
-    step).
+    rank after a step, as a case's ``report``; its rows go to ``<out>/monitor_steps.csv`` and
+    to ``run.monitor`` in the report, each with ``step``, ``time`` and ``dt``, the step just
+    taken, which is shortened where it lands on an output time or the end) every
+    ``monitor_every`` seconds of simulated time (0: every step).
     """
 
     RUN_CONTROL = ("dx", "h_over_dx", "cfl", "end_time", "max_steps", "output_every",
@@ -238,7 +242,7 @@ class Scene:
                    "laser_optics", "ray_seed", "ray_radius", "laser_shepard", "laser_mesh_radius",
                    "normal_threshold", "contact_angle", "contact_angle_solid", "monitor_every",
                    "pairwise_range", "marangoni_layer", "marangoni_delta", "shepard_scaling",
-                   "laplace_smoothing")
+                   "laplace_smoothing", "csf_force")
 
     def __init__(self, name, *, physics, dx, end_time, h_over_dx=1.2, cfl=0.25, dim=3,
                  domain=None, periodic=(), max_steps=None, output_every=None, output_fields=None,
@@ -254,7 +258,7 @@ class Scene:
                  ray_radius=None, laser_shepard=0.95, laser_mesh_radius=None,
                  normal_threshold=0.1, contact_angle=None, contact_angle_solid=None,
                  pairwise_range=2.0, marangoni_layer=None, marangoni_delta="normalised",
-                 shepard_scaling=None, laplace_smoothing=True,
+                 shepard_scaling=None, laplace_smoothing=True, csf_force="body",
                  monitor=None, monitor_every=0.0, description=""):
         self.name = str(name)
         self.physics = list(physics)
@@ -312,6 +316,7 @@ class Scene:
         self.marangoni_delta = marangoni_delta
         self.shepard_scaling = shepard_scaling
         self.laplace_smoothing = laplace_smoothing
+        self.csf_force = csf_force
         self.monitor = monitor
         self.monitor_every = monitor_every
         self.description = description

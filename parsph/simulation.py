@@ -555,7 +555,7 @@ class Simulation:
         if s.monitor is None or (not force and self.t < self.next_monitor * (1 - 1e-12)):
             return
         with self.timers("monitor"):
-            row = {"step": self.step, "time": self.t}
+            row = {"step": self.step, "time": self.t, "dt": float(self.dt)}
             row.update({k: float(v) for k, v in (s.monitor(RunView(self)) or {}).items()})
             self.monitor_rows.append(row)
             self._monitor_due_after(self.t)
@@ -563,7 +563,7 @@ class Simulation:
                 if "monitor" not in self.step_tables:
                     self.step_tables["monitor"] = StepTable(
                         self.out_dir, "monitor", self.step - 1 if self.restarted_from else None)
-                rec = {k: v for k, v in row.items() if k not in ("step", "time")}
+                rec = {k: v for k, v in row.items() if k not in ("step", "time", "dt")}
                 self.step_tables["monitor"].append(self.step, self.t, self.dt, rec)
 
     def _reload_monitor(self):
@@ -591,8 +591,8 @@ class Simulation:
                     and v not in ("", None)}
 
         for r in rows:
-            self.monitor_rows.append(dict({"step": int(r["step"]), "time": float(r["time"])},
-                                          **values(r)))
+            self.monitor_rows.append(dict({"step": int(r["step"]), "time": float(r["time"]),
+                                           "dt": float(r["dt"])}, **values(r)))
         if copy and rows and self.rank == 0:
             table = StepTable(self.out_dir, "monitor", self.step - 1)
             self.step_tables["monitor"] = table

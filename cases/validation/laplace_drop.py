@@ -11,8 +11,11 @@ Reference: Delta p = 2 sigma / r0 = 20 Pa (Eq. 6.2).
 Reports: the mean pressure of the particles within r0/2 of the drop's centre of mass, averaged
 over the monitor samples of the last fifth of the run (the thesis averages 0.8-1.0 s) and its
 relative error; how flat the pressure is (the mean pressure of the shell 0.5-0.8 r0 against the
-core, and the standard deviation over r < 0.8 r0, both relative to 20 Pa); the largest speed
-and how far the centre of mass moved.
+core, and the standard deviation over r < 0.8 r0, both relative to 20 Pa and averaged over the
+same samples); the largest speed and how far the centre of mass moved.  Samples taken right
+after a step shortened to land on an output time or the end (dt under 0.9 of the full step)
+are left out (``samples_after_short_steps``): a CSF drop's pressure then swings by up to half
+the jump.
 Thesis: YL 13.6 % (r0/dx = 10) -> 2.5 % (40); CSF 18.0 % (10) -> 1.0 % (40).
 
     python -m parsph cases/validation/laplace_drop.py --set method=csf --set resolution=15
@@ -82,7 +85,10 @@ def build(p):
 
     def monitor(run):
         pr, r, c = zones(run)
+        inner = r < 0.8
+        m = mean(run, pr, inner)
         return {"p_core": mean(run, pr, r < 0.5), "p_shell": mean(run, pr, (r >= 0.5) & (r < 0.8)),
+                "p_std_inner": math.sqrt(max(mean(run, (pr - m) ** 2, inner), 0.0)),
                 "spacing_mean_over_dx": analysis.spacing(run, dx)[0],
                 "farthest_over_r0": analysis.farthest(run, c) / p.r0}
 
@@ -90,11 +96,20 @@ def build(p):
         pr, r, c = zones(run)
         rows = run.monitor
         late = [row for row in rows if row["time"] >= 0.8 * p.end_time - 1e-15] or rows[-1:]
-        p_core = float(np.mean([row["p_core"] for row in late]))
-        p_shell = float(np.mean([row["p_shell"] for row in late]))
-        inner = r < 0.8
-        m = mean(run, pr, inner)
-        std = math.sqrt(max(mean(run, (pr - m) ** 2, inner), 0.0))
+        # leave out samples taken right after a step shortened to land on an output time (or
+        # the end): a pressure that is not at rest carries the step's leftover divergence over
+        # dt, and a step a quarter as long gave a CSF drop 6.7-9.6 Pa instead of 16-19
+        full = max(row["dt"] for row in late)
+        kept = [row for row in late if row["dt"] >= 0.9 * full] or late
+        p_core = float(np.mean([row["p_core"] for row in kept]))
+        p_shell = float(np.mean([row["p_shell"] for row in kept]))
+        stds = [row["p_std_inner"] for row in kept if "p_std_inner" in row]
+        if stds:
+            std = float(np.mean(stds))
+        else:     # a series written before the monitor had it: the final state's
+            inner = r < 0.8
+            m = mean(run, pr, inner)
+            std = math.sqrt(max(mean(run, (pr - m) ** 2, inner), 0.0))
         u = run.field("u", "liquid")
         speed = run.max(np.max(np.linalg.norm(u, axis=1)) if len(u) else 0.0)
         err = abs(p_core - dp_exact) / dp_exact
@@ -105,7 +120,8 @@ def build(p):
                             "centre_shift_over_dx": float(np.linalg.norm(c)) / dx,
                             "spacing_mean_over_dx": gap[0], "spacing_min_over_dx": gap[1],
                             "farthest_over_r0": analysis.farthest(run, c) / p.r0,
-                            "samples_averaged": len(late), "h_over_dx": hdx,
+                            "samples_averaged": len(kept),
+                            "samples_after_short_steps": len(late) - len(kept), "h_over_dx": hdx,
                             "normal_threshold": eps, "eta": eta},
                 "reference": "Young-Laplace jump 2 sigma / r0 = %.4g Pa (Eq. 6.2)" % dp_exact,
                 "errors": {"laplace_pressure": err}}

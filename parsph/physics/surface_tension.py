@@ -91,7 +91,16 @@ def liquid_curvature(x, vol, species, nhat, nmag, tangent, indptr, indices, h, d
     K = sum_{b in l} V_b (n^_a - n^_b) (x) L^l grad W_ab (6.7, 6.8) with L^l of Eq. 6.9; with
     ``tangent`` kappa = -1/2 (t1.K t1 + t2.K t2) (6.10-6.14, Young-Laplace), else the
     divergence kappa = -1/2 tr K (6.51, CSF).  A sphere of radius R gives +1/R.  ``Sn`` is
-    S^n_a, the Shepard sum over particles with a kept normal (6.29), self included."""
+    S^n_a, the Shepard sum over particles with a kept normal (6.29), self included.
+
+    The divergence sums over the liquid neighbours with a kept normal, b in Omega^n (their
+    zero normals would add a radial jump), and its correction matrix is taken over the same
+    neighbours, L^n = (sum_{b in Omega^n} V_b (x_b - x_a) (x) grad W_ab)^-1: the sum is then
+    exact for a linear normal field on the set it runs over.  With L^l over every liquid
+    neighbour, as Eq. 6.9 reads, the inner layers of the band, whose kept neighbours lie on
+    the outer side only, got 0.47-0.72 / R at depth 1.5 dx and the band's mean fell with
+    resolution (0.89, 0.78, 0.75 / R at r0/dx = 10, 15, 20, h = 2 dx, epsilon_n = 0.3/h);
+    with L^n 1.12, 1.04, 1.01 / R (docs/surface_tension.md)."""
     n = indptr.shape[0] - 1
     a = alpha(h, dim)
     w0 = w(0.0, h, a)
@@ -116,12 +125,12 @@ def liquid_curvature(x, vol, species, nhat, nmag, tangent, indptr, indices, h, d
             g = (c * d0, c * d1, c * d2)              # V_b grad W_ab
             e = (nhat[i, 0] - nhat[j, 0], nhat[i, 1] - nhat[j, 1], nhat[i, 2] - nhat[j, 2])
             d = (d0, d1, d2)
-            use = tangent or nmag[j] > 0.0
+            if not (tangent or nmag[j] > 0.0):
+                continue        # CSF: the divergence and its L over Omega^n only (docstring)
             for r_ in range(3):
                 for s_ in range(3):
                     M[r_, s_] -= d[r_] * g[s_]        # (x_b - x_a) (x) V grad W  (6.9)
-                    if use:
-                        G[r_, s_] += e[r_] * g[s_]
+                    G[r_, s_] += e[r_] * g[s_]
         L = np.empty((3, 3))
         _inv3(M, L)
         K = np.zeros((3, 3))                          # K = G L^T (L is symmetric)
@@ -174,6 +183,7 @@ class _Interface(Term):
         self.eps = self.eps_h / scene.h
         scaling = getattr(scene, "shepard_scaling", None)
         self.shepard_scaling = self.SHEPARD_SCALING if scaling is None else bool(scaling)
+        self.smoothing = bool(getattr(scene, "laplace_smoothing", True))
         self.stats = {"calls": 0, "time_s": 0.0, "surface_max": 0, "kept_normals_max": 0}
 
     def attach(self, terms):
@@ -222,6 +232,23 @@ class _Interface(Term):
             shared["liquid"] = True
         return ctx.particles["n_hat"], ctx.particles["n_mag"]
 
+    def _boundary_pressure(self, ctx, nb, S, dp):
+        """p_o = p_amb + Delta p' on the owned free-surface liquid rows (S <= the flow's
+        threshold; Eq. 6.16), from ``dp`` (Delta p' per owned particle); with
+        ``laplace_smoothing`` the Shepard average of ``dp`` over each row's free-surface
+        neighbours (module docstring).  Needs the field ``laplace``.  Returns the row mask."""
+        p = ctx.particles
+        n = p.n_own
+        surface = (p.owned("species") == LIQUID) & (S <= self.flow.thr)
+        if self.smoothing:        # Delta p' averaged over the free-surface band (module doc)
+            p.owned("laplace")[:] = np.where(surface, dp, 0.0)
+            ctx.refresh(["laplace"])
+            dp = np.empty(n)
+            surface_average(p["x"], p["vol"], p["laplace"], p["species"], p["shepard"],
+                            self.flow.thr, nb.indptr, nb.indices, ctx.h, ctx.dim, dp)
+        p.owned("p_ext")[surface] += dp[surface]                                     # (6.16)
+        return surface
+
     def _record(self, ctx, t0, surface, kept):
         self.stats["calls"] += 1
         self.stats["time_s"] += time.perf_counter() - t0
@@ -245,7 +272,6 @@ class YoungLaplace(_Interface):
 
     def __init__(self, scene):
         super().__init__(scene)
-        self.smoothing = bool(getattr(scene, "laplace_smoothing", True))
 
     def interface(self, ctx, nb, S, Sl, acc, shared):
         t0 = time.perf_counter()
@@ -255,33 +281,49 @@ class YoungLaplace(_Interface):
         liquid_curvature(p["x"], p["vol"], p["species"], nhat, nmag, True, nb.indptr,
                          nb.indices, ctx.h, ctx.dim, p["curvature"][:n], p["shepard_n"][:n])
         kappa = p.owned("curvature")
-        surface = (p.owned("species") == LIQUID) & (S <= self.flow.thr)
         sig = self.sigma(p)
         if self.shepard_scaling:
             dp = sig * kappa * (1.0 + 1.0 / np.where(Sl > 0, Sl, 1.0))              # (6.15)
         else:
             dp = 2.0 * sig * kappa                                                  # (6.2)
-        if self.smoothing:        # Delta p' averaged over the free-surface band (module doc)
-            p.owned("laplace")[:] = np.where(surface, dp, 0.0)
-            ctx.refresh(["laplace"])
-            dp = np.empty(n)
-            surface_average(p["x"], p["vol"], p["laplace"], p["species"], p["shepard"],
-                            self.flow.thr, nb.indptr, nb.indices, ctx.h, ctx.dim, dp)
-        p.owned("p_ext")[surface] += dp[surface]                                     # (6.16)
+        surface = self._boundary_pressure(ctx, nb, S, dp)
         self._record(ctx, t0, surface.sum(), (nmag[:n] > 0).sum())
 
 
 class CSF(_Interface):
-    """Continuum surface force at a free surface (thesis Sec. 6.2, Eqs. 6.24-6.29, 6.51)."""
+    """Continuum surface force at a free surface (thesis Sec. 6.2, Eqs. 6.24-6.29, 6.51).
+
+    ``csf_force`` (scene): ``"body"`` (the default, the thesis) applies the force of Eq. 6.28
+    to every liquid particle with a kept normal.  ``"boundary"`` (not in the thesis) hands its
+    normal part to the free-surface rows as p_o, as the Young-Laplace method does (Eq. 6.16,
+    band-averaged with ``laplace_smoothing``): Delta p' = (1 + 1/S^n) sigma kappa (or
+    2 sigma kappa without ``shepard_scaling``) with the CSF curvature (6.51, or 6.44 with
+    wetting).  The PPE rows (4.49) then carry the pressure jump that the force's divergence
+    cannot (docs/surface_tension.md, "CSF as a boundary pressure"), and the band does not
+    clump.  A pressure acts along the particles' own normal, so with ``wetting`` the part of
+    Eq. 6.28's force across it is kept as a force on the liquid particles with solid
+    neighbours (S_a - S^l_a > 1e-3): f - (f . m^) m^, m^ the unit normal of Eq. 6.31 from all
+    neighbours (the direction of the p_o term of Eq. 4.36 there).  That part is what the
+    wetting normals (6.37-6.50) turn towards Theta_inf."""
 
     name = "csf"
     material_properties = ("sigma",)
     fields = dict(NORMAL_FIELDS)
     output = ("curvature", "n_hat")
+    FORCES = ("body", "boundary")
 
     def __init__(self, scene):
         super().__init__(scene)
         self.wetting = None
+        self.force = getattr(scene, "csf_force", "body")
+        if self.force not in self.FORCES:
+            raise InputError("csf_force", "'body' (Eq. 6.28 on the particles with a kept "
+                             "normal, the thesis) or 'boundary' (its normal part as the "
+                             "free-surface rows' p_o)", repr(self.force))
+        if self.force == "boundary":
+            self.fields = dict(NORMAL_FIELDS, laplace=(np.float64, 1))
+            self.output = ("curvature", "n_hat", "p_ext")
+            self.sets_outer_pressure = True
 
     def check(self, scene, generated):
         if "young_laplace" in scene.physics:
@@ -302,12 +344,40 @@ class CSF(_Interface):
         Sn = p.owned("shepard_n")
         kept = nmag[:n] > 0
         sig = self.sigma(p)
-        rho = p.owned("rho")
+        scale = np.zeros(n)
+        if self.shepard_scaling:
+            scale[kept] = 1.0 + 1.0 / Sn[kept]                                        # (6.28)
+        else:
+            scale[kept] = 2.0                                                         # (6.27)
+        if self.force == "boundary":
+            surface = self._boundary_pressure(ctx, nb, S, scale * sig * kappa)
+            if self.wetting is not None:
+                self._wetting_remainder(ctx, nb, S, Sl, kept, scale * sig * kappa, nhat, acc)
+            self._record(ctx, t0, surface.sum(), kept.sum())
+            return
         f = np.zeros(n)
-        scale = (1.0 + 1.0 / Sn[kept]) if self.shepard_scaling else 2.0              # (6.28) / (6.27)
-        f[kept] = -scale * sig[kept] / rho[kept] * kappa[kept] * nmag[:n][kept]
+        rho = p.owned("rho")
+        f[kept] = -scale[kept] * sig[kept] / rho[kept] * kappa[kept] * nmag[:n][kept]
         acc += f[:, None] * nhat[:n]                                                  # (6.28)
         self._record(ctx, t0, kept.sum(), kept.sum())
+
+    def _wetting_remainder(self, ctx, nb, S, Sl, kept, dp, nhat, acc):
+        """With ``csf_force="boundary"`` and wetting: the part of Eq. 6.28's force across the
+        all-neighbour normal (6.31) on the liquid particles with solid neighbours (class doc)."""
+        p = ctx.particles
+        n = p.n_own
+        sel = kept & ((S - Sl) > 1e-3)
+        if not sel.any():
+            return
+        m = np.zeros((n, 3))
+        raw_normals(p["x"], p["vol"], p["species"], NEIGHBOURS_ALL, True, nb.indptr,
+                    nb.indices, ctx.h, ctx.dim, m)                                      # (6.31)
+        mm = np.linalg.norm(m, axis=1)
+        m /= np.where(mm > 0, mm, 1.0)[:, None]
+        f = np.zeros((n, 3))
+        f[sel] = (-dp[sel] / p.owned("rho")[sel] * p.owned("n_mag")[sel])[:, None] * nhat[:n][sel]
+        f -= np.sum(f * m, axis=1)[:, None] * m
+        acc += f
 
 
 @njit(parallel=True)

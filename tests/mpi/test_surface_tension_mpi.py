@@ -15,10 +15,14 @@ LAPLACE = ROOT / "cases" / "validation" / "laplace_drop.py"
 
 @pytest.mark.mpi(min_size=2)
 @pytest.mark.timeout(300, method="thread")
-@pytest.mark.parametrize("method", ["young_laplace", "csf"])
+@pytest.mark.parametrize("method", ["young_laplace", "csf", "csf_boundary"])
 def test_surface_tension_one_vs_two_ranks(shared_tmp, method):
+    """csf_boundary: CSF's normal part as p_o, band-averaged (the ``laplace`` ghosts)."""
     tmp = shared_tmp / method
-    _, s2 = one_and_two(LAPLACE, tmp, {"method": method, "resolution": 6.0}, max_steps=8)
+    sets = {"method": method, "resolution": 6.0}
+    if method == "csf_boundary":
+        sets.update(method="csf", csf_force="boundary")
+    _, s2 = one_and_two(LAPLACE, tmp, sets, max_steps=8)
     if MPI.COMM_WORLD.rank != 0:
         return
     d = s2["decomposition"]
@@ -44,13 +48,15 @@ CAVITY = ROOT / "cases" / "validation" / "marangoni_cavity.py"
 @pytest.mark.parametrize("case, sets, fields", [
     (SESSILE, {"r0_over_dx": 5.0, "contact_angle": 60.0}, ("curvature", "n_sf")),
     (SESSILE, {"r0_over_dx": 5.0, "contact_angle": 120.0}, ("curvature", "n_sf")),
+    (SESSILE, {"r0_over_dx": 5.0, "contact_angle": 60.0, "csf_force": "boundary"},
+     ("curvature", "p")),
     (CAVITY, {"L_over_dx": 24.0, "ny": 8}, ("f_marangoni", "T")),
-], ids=["wetting_60", "wetting_120", "marangoni"])
+], ids=["wetting_60", "wetting_120", "wetting_60_boundary", "marangoni"])
 def test_wetting_and_marangoni_one_vs_two_ranks(shared_tmp, case, sets, fields):
     """Wetting (solid normals, the contact-line set, temporary solid normals: more ghost fields)
     and Marangoni (T's ghosts, the one-layer selection) for 6 steps on one and two ranks:
     velocities and the term's fields agree to the solver's tolerance."""
-    tmp = shared_tmp / (case.stem + "_" + "_".join(f"{k}{v:g}" for k, v in sets.items()))
+    tmp = shared_tmp / (case.stem + "_" + "_".join(f"{k}{v}" for k, v in sets.items()))
     _, s2 = one_and_two(case, tmp, sets, max_steps=6)
     if MPI.COMM_WORLD.rank != 0:
         return

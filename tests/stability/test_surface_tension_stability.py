@@ -19,8 +19,10 @@ free surface's p_o and p_o is averaged over the surface band (measured: cube 0.8
 coalescence 0.78 dx at 0.02 s; with the thesis's printed forms 0.69 and 0.56).  The
 Plateau-Rayleigh jet (r0/dx = 5, almost all of it within the kernel's reach of the surface)
 holds since its case shifts the particles along the surface (measured 0.83 dx at 4.5 t_c;
-0.52 without shifting).  The CSF cube still clumps (docs/validation.md): that check is an
-expected failure (strict: it reports when a fix makes it pass).
+0.52 without shifting).  The CSF cube with the thesis's body force still clumps
+(docs/validation.md): that check is an expected failure (strict: it reports when a fix makes
+it pass); with CSF's normal force as the free-surface rows' p_o (``csf_force="boundary"``) it
+holds (measured 0.86 dx at 0.01 s, against 0.65 with the body force).
 """
 import csv
 import math
@@ -48,11 +50,13 @@ def sound(s, out):
     assert all(np.isfinite(v) for v in m.values()), m
 
 
-@pytest.fixture(scope="module", params=["young_laplace", "csf"])
+@pytest.fixture(scope="module", params=["young_laplace", "csf", "csf_boundary"])
 def cube(request, tmp_path_factory):
     out = tmp_path_factory.mktemp("cube_" + request.param)
-    s = run_case(CUBE, MPI.COMM_SELF, out=str(out), sets={"resolution": 8, "method": request.param,
-                                                         "end_time": 0.01})
+    sets = {"resolution": 8, "method": request.param, "end_time": 0.01}
+    if request.param == "csf_boundary":
+        sets.update(method="csf", csf_force="boundary")
+    s = run_case(CUBE, MPI.COMM_SELF, out=str(out), sets=sets)
     return s, out
 
 

@@ -10,7 +10,8 @@ radius plus 2 r_max), the kinetic energy a small fraction of the surface energy 
 sigma pi r0^2 (3.1e-8 J), the liquid's volume kept (the particle count, and the Shepard sum
 of the particles with full support within 2 % of the lattice value).
 At r0/dx = 6 no particle of the 150-degree drop has full support, so its volume check is
-the particle count alone.  Measured (loaded 2-core VM, one rank, 76 steps each): 15 degrees
+the particle count alone.  Both run with CSF's body force (the thesis) and with its normal part
+as the boundary pressure (``csf_force="boundary"``; 27 s and 14 s).  Measured (loaded 2-core VM, one rank, 76 steps each): 15 degrees
 93-145 s, 150 degrees 42-44 s; see the comments at the asserts.
 """
 import csv
@@ -29,12 +30,15 @@ CASE = ROOT / "cases" / "validation" / "sessile_drop.py"
 SURFACE_ENERGY = 0.01 * math.pi * 1e-3 ** 2      # sigma pi r0^2 [J]
 
 
-@pytest.mark.parametrize("angle", [15.0, 150.0])
-def test_wetting_stays_sound(tmp_path, angle, pc_reuse):
+@pytest.mark.parametrize("angle, force", [(15.0, "body"), (150.0, "body"),
+                                          (15.0, "boundary"), (150.0, "boundary")])
+def test_wetting_stays_sound(tmp_path, angle, force, pc_reuse):
+    """``force``: ``csf_force``, the thesis's body force or its normal part as the boundary
+    pressure p_o (docs/surface_tension.md, "CSF as a boundary pressure")."""
     out = tmp_path / f"w{int(angle)}"
     s = run_case(CASE, MPI.COMM_SELF, out=str(out),
                  sets={"contact_angle": angle, "r0_over_dx": 6.0, "end_time": 0.02,
-                       "samples": 10})
+                       "samples": 10, "csf_force": force})
     m, st = s["metrics"], s["terms"]["flow"]
     assert s["status"] == "completed" and s["sim_time"] == pytest.approx(0.02)
     assert st["retries"] == 0 and st["solves"] == s["steps"]
@@ -45,6 +49,13 @@ def test_wetting_stays_sound(tmp_path, angle, pc_reuse):
     assert m["liquid_particles"] == 456 == s["particles_by_species"]["liquid"]   # none lost
     bound = m["B_exact_over_r0"] + 2 * 5 / 6.0                   # B + 2 r_max, in r0
     assert m["farthest_over_r0"] < bound          # measured 1.34 (15) and 1.01 (150)
-    assert m["E_kin_max"] < 0.05 * SURFACE_ENERGY  # measured 1.2 % and 1.5 %
-    assert abs(m["bulk_compression_mean"]) < 0.02  # measured 0.016 (15), none full (150)
+    assert m["E_kin_max"] < 0.05 * SURFACE_ENERGY  # measured 1.2 % and 1.5 % (boundary 1.2, 2.2)
+    if force == "boundary" and angle == 150.0:
+        # strict expected failure: with the boundary pressure the small non-wetting ball
+        # compacts until some of its particles have full support, 9.8 % above the lattice's
+        # Shepard sum (docs/surface_tension.md); a fix makes this report
+        assert abs(m["bulk_compression_mean"]) >= 0.02, "no longer compacts: make it plain"
+        pytest.xfail("CSF boundary pressure: the 150-degree ball compacts")
+    # measured 0.016 (15), none full (150); boundary 0.0025 (15)
+    assert abs(m["bulk_compression_mean"]) < 0.02
     assert s["terms"]["wetting"]["contact_line_max"] > 0

@@ -67,15 +67,26 @@ def test_young_laplace_curvature_of_lattice_sphere(res):
     assert np.all(s["kappa"][s["r"] < 0.5] == 0.0)
 
 
-def test_csf_divergence_leaves_out_discarded_normals():
-    """The CSF curvature (6.51) sums over neighbours with a kept normal: the outer layer gets
-    1/R to within 12 % (measured 0.989 at r0/dx = 10, 0.879-1.088 at 20).  Summing the zero
-    normals of discarded neighbours (Eq. 6.51 read literally) gave 2.5-3.3/R."""
-    for res, eps in ((10, 0.3), (20, 0.1)):
-        s = lattice_sphere(res, 2.0, eps, False)
-        outer = s["r"] > 1 - s["dx"]
-        k = s["kappa"][outer].mean()
-        assert 0.88 < k < 1.12, (res, k)
+def test_csf_divergence_converges_over_the_band():
+    """The CSF curvature (6.51) sums over the neighbours with a kept normal (summing the zero
+    normals of discarded neighbours, Eq. 6.51 read literally, gave 2.5-3.3/R) with the
+    correction matrix over the same neighbours (L^n).  What the CSF pressure jump integrates is
+    the curvature over the whole band, so the mean over the free-surface rows (S <= 0.95,
+    zero where the normal is discarded) is checked, on lattice spheres at the CSF drop's
+    h = 2 dx and epsilon_n = 0.3/h: measured 1.120, 1.038, 1.014 / R at r0/dx = 10, 15, 20,
+    and every half-dx layer of kept normals within 0.88-1.22 / R.  With L^l over all liquid
+    neighbours (Eq. 6.9) the mean fell with resolution, 0.885, 0.781, 0.748 / R, the inner
+    layers 0.47-0.72 / R: the bounds (13, 6 and 4 %) fail there."""
+    for res, bound in ((10, 0.13), (15, 0.06), (20, 0.04)):
+        s = lattice_sphere(res, 2.0, 0.3, False)
+        kept = s["nmag"] > 0
+        band = s["S"] <= 0.95
+        mean = np.where(kept, s["kappa"], 0.0)[band].mean()
+        assert abs(mean - 1.0) < bound, (res, mean)
+        depth = np.floor((1.0 - s["r"]) / s["dx"] * 2) / 2
+        for d in np.unique(depth[kept]):
+            k = s["kappa"][kept & (depth == d)].mean()
+            assert 0.85 < k < 1.25, (res, d, k)
 
 
 def test_curvature_does_not_depend_on_lattice_offset():
@@ -101,6 +112,7 @@ def test_tangent_trace_of_a_known_tensor():
     ({"normal_threshold": -0.1}, "normal_threshold"),
     ({"sigma": -0.01}, "sigma"),
     ({"method": "both"}, "method"),
+    ({"method": "csf", "csf_force": "both"}, "csf_force"),
 ])
 def test_bad_surface_tension_input(sets, what):
     with pytest.raises(InputError) as e:
@@ -151,6 +163,32 @@ def test_undeclared_surface_tension_costs_nothing(tmp_path):
     assert fields <= set(drop.initial_particles(0, 1).fields)
     assert [t.name for t in [t for t in drop.terms if t.name == "flow"][0].interface_terms] \
         == ["young_laplace"]
+
+
+def test_csf_as_a_boundary_pressure_balances_a_drop_at_rest(tmp_path):
+    """``csf_force="boundary"`` hands CSF's normal force to the free-surface rows as p_o
+    (docs/surface_tension.md, "CSF as a boundary pressure"): it allocates the band average's
+    field and the flow's outer pressure, which the thesis's body force does not.  One
+    projection from rest (the lattice sphere, r0/dx = 6, no initial flow): the body force leaves
+    its band unbalanced (measured largest speed 7.3 mm/s with (1 + 1/S), 4.1 without), the
+    boundary pressure balances it up to the curvature's variation along the surface (0.60 and
+    0.24 mm/s).  The bounds sit between the two by a factor of two or more either way."""
+
+    speeds = {}
+    for force in ("body", "boundary"):
+        sets = {"method": "csf", "resolution": 6.0, "csf_force": force}
+        prep = prepare_case(LAPLACE, MPI.COMM_SELF, sets=sets)
+        csf = [t for t in prep.terms if t.name == "csf"][0]
+        flow = [t for t in prep.terms if t.name == "flow"][0]
+        assert ("laplace" in prep.initial_particles(0, 1).fields) == (force == "boundary")
+        assert flow.sets_p_o == (force == "boundary") and csf.force == force
+        for scaling in (True, False):
+            s = run_case(LAPLACE, MPI.COMM_SELF, out=str(tmp_path / f"{force}{scaling}"),
+                         sets=dict(sets, shepard_scaling=scaling), max_steps=1)
+            speeds[force, scaling] = s["metrics"]["max_speed"]
+    for scaling in (True, False):
+        assert speeds["body", scaling] > 2e-3, speeds
+        assert speeds["boundary", scaling] < 1.2e-3, speeds
 
 
 def test_pairwise_strength_and_contact_angle():

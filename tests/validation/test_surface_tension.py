@@ -16,7 +16,7 @@ OSC = ROOT / "cases" / "validation" / "drop_oscillation.py"
 
 @pytest.mark.parametrize("method, scaling, bound, spacing", [
     ("young_laplace", None, 0.45, 0.8), ("young_laplace", False, 0.22, 0.95),
-    ("csf", None, 0.35, 0.0)])
+    ("csf", None, 0.25, 0.7)])
 def test_laplace_pressure_jump(tmp_path, method, scaling, bound, spacing):
     """r0/dx = 8 for 0.05 s: the core pressure is 20 Pa within ``bound`` and the drop keeps
     its particles apart (mean nearest-neighbour distance above ``spacing`` dx; 1 on the lattice).
@@ -26,7 +26,9 @@ def test_laplace_pressure_jump(tmp_path, method, scaling, bound, spacing):
     False): 15.5 %, 0.99 dx (9.9 % at 10).  The (1 + 1/S) raises p_o in the outer layers of the
     free-surface band, and with the outer-pressure gradient the core takes the band's mean
     (docs/surface_tension.md).  With the printed gradient and no band average, 6.9 % but 0.38 dx:
-    the surface layers had clumped.  CSF: see docs (thesis 18.0 % at 10).  A coarser drop and a
+    the surface layers had clumped.  CSF: measured 14.2 %, spacing 0.80 dx: its band curvature
+    is 19 % high on this lattice and converges from above (docs; thesis 18.0 % at r0/dx = 10;
+    5.0 % with the old correction matrix, whose error grew with resolution).  A coarser drop and a
     shorter run are worse, and a sign error in the curvature or the force would give a negative
     pressure or an error near 100 %."""
     sets = {"method": method, "resolution": 8.0, "end_time": 0.05}
@@ -41,13 +43,20 @@ def test_laplace_pressure_jump(tmp_path, method, scaling, bound, spacing):
 
 
 def test_csf_drop_oscillation_frequency_and_damping(tmp_path):
-    """r0/dx = 8, 1.5 periods: the fitted frequency within 8 % of Eq. 6.60 (measured 3.4 %;
-    thesis 7.5 % at r0/dx = 20) and the damping within 25 % (measured 15.5 %; thesis 5.1 %)."""
+    """r0/dx = 8, 1.5 periods: the fitted frequency within 12 % of Eq. 6.60 (measured 8.5 %,
+    9.9 % at r0/dx = 12; thesis 7.5 % at r0/dx = 20).  The damping is a strict expected
+    failure: the P2 mode hardly damps (lambda 3.7 1/s against 25; at r0/dx = 12 the amplitude
+    even grows).  With the band curvature's old correction matrix (L^l) it was 15.5 % off at
+    r0/dx = 8 but 88 % at 12: the coarse drop's compaction noise had supplied the damping
+    (docs/surface_tension.md, "CSF curvature over the band").  A potential flow has no
+    Laplacian of velocity inside, so its viscous damping is the free surface's stress, which
+    the truncated viscous sum (4.38) does not carry; not fixed."""
     s = run_case(OSC, MPI.COMM_SELF, out=str(tmp_path), sets={"resolution": 8.0})
     e = s["errors"]
-    assert e["omega"] < 0.08, e
-    assert e["damping"] < 0.25, e
+    assert e["omega"] < 0.12, e
     assert s["metrics"]["fit_rms_over_dx"] < 0.2      # the damped cosine describes the motion
+    assert e["damping"] >= 0.25, "the CSF drop damps within 25 % now: make this check plain"
+    pytest.xfail("CSF oscillation: the P2 mode hardly damps (docs/surface_tension.md)")
 
 
 def test_pairwise_tension_oscillation_gives_its_calibrated_sigma(tmp_path):
