@@ -83,12 +83,15 @@ def build(p):
     def mean(run, v, sel):
         return run.sum(np.sum(v[sel])) / max(run.sum(np.sum(sel)), 1)
 
-    def monitor(run):
-        pr, r, c = zones(run)
+    def spread(run, pr, r):
         inner = r < 0.8
         m = mean(run, pr, inner)
+        return math.sqrt(max(mean(run, (pr - m) ** 2, inner), 0.0))
+
+    def monitor(run):
+        pr, r, c = zones(run)
         return {"p_core": mean(run, pr, r < 0.5), "p_shell": mean(run, pr, (r >= 0.5) & (r < 0.8)),
-                "p_std_inner": math.sqrt(max(mean(run, (pr - m) ** 2, inner), 0.0)),
+                "p_std_inner": spread(run, pr, r),
                 "spacing_mean_over_dx": analysis.spacing(run, dx)[0],
                 "farthest_over_r0": analysis.farthest(run, c) / p.r0}
 
@@ -104,12 +107,8 @@ def build(p):
         p_core = float(np.mean([row["p_core"] for row in kept]))
         p_shell = float(np.mean([row["p_shell"] for row in kept]))
         stds = [row["p_std_inner"] for row in kept if "p_std_inner" in row]
-        if stds:
-            std = float(np.mean(stds))
-        else:     # a series written before the monitor had it: the final state's
-            inner = r < 0.8
-            m = mean(run, pr, inner)
-            std = math.sqrt(max(mean(run, (pr - m) ** 2, inner), 0.0))
+        # a series written before the monitor had it: the final state's
+        std = float(np.mean(stds)) if stds else spread(run, pr, r)
         u = run.field("u", "liquid")
         speed = run.max(np.max(np.linalg.norm(u, axis=1)) if len(u) else 0.0)
         err = abs(p_core - dp_exact) / dp_exact

@@ -270,9 +270,6 @@ class YoungLaplace(_Interface):
     output = ("curvature", "n_hat", "p_ext")
     sets_outer_pressure = True
 
-    def __init__(self, scene):
-        super().__init__(scene)
-
     def interface(self, ctx, nb, S, Sl, acc, shared):
         t0 = time.perf_counter()
         p = ctx.particles
@@ -350,9 +347,10 @@ class CSF(_Interface):
         else:
             scale[kept] = 2.0                                                         # (6.27)
         if self.force == "boundary":
-            surface = self._boundary_pressure(ctx, nb, S, scale * sig * kappa)
+            dp = scale * sig * kappa
+            surface = self._boundary_pressure(ctx, nb, S, dp)
             if self.wetting is not None:
-                self._wetting_remainder(ctx, nb, S, Sl, kept, scale * sig * kappa, nhat, acc)
+                self._wetting_remainder(ctx, nb, S, Sl, kept, dp, nhat, acc, shared)
             self._record(ctx, t0, surface.sum(), kept.sum())
             return
         f = np.zeros(n)
@@ -361,17 +359,21 @@ class CSF(_Interface):
         acc += f[:, None] * nhat[:n]                                                  # (6.28)
         self._record(ctx, t0, kept.sum(), kept.sum())
 
-    def _wetting_remainder(self, ctx, nb, S, Sl, kept, dp, nhat, acc):
+    def _wetting_remainder(self, ctx, nb, S, Sl, kept, dp, nhat, acc, shared):
         """With ``csf_force="boundary"`` and wetting: the part of Eq. 6.28's force across the
-        all-neighbour normal (6.31) on the liquid particles with solid neighbours (class doc)."""
+        all-neighbour normal (6.31) on the liquid particles with solid neighbours (class doc).
+        The wetting branch has those normals in ``n_raw`` already (``shared["n_raw_all"]``)."""
         p = ctx.particles
         n = p.n_own
         sel = kept & ((S - Sl) > 1e-3)
         if not sel.any():
             return
-        m = np.zeros((n, 3))
-        raw_normals(p["x"], p["vol"], p["species"], NEIGHBOURS_ALL, True, nb.indptr,
-                    nb.indices, ctx.h, ctx.dim, m)                                      # (6.31)
+        if shared.get("n_raw_all"):
+            m = p["n_raw"][:n].copy()
+        else:
+            m = np.zeros((n, 3))
+            raw_normals(p["x"], p["vol"], p["species"], NEIGHBOURS_ALL, True, nb.indptr,
+                        nb.indices, ctx.h, ctx.dim, m)                                  # (6.31)
         mm = np.linalg.norm(m, axis=1)
         m /= np.where(mm > 0, mm, 1.0)[:, None]
         f = np.zeros((n, 3))

@@ -295,6 +295,7 @@ class Wetting(Term):
             ctx.refresh(["n_raw"])
             smooth_normals(p["x"], p["vol"], p["species"], p["n_raw"], NEIGHBOURS_ALL, eps,
                            nb.indptr, nb.indices, h, dim, p["n_hat"][:n], p["n_mag"][:n])
+            shared["n_raw_all"] = True         # n_raw holds 6.31 for the rest of the step
         else:
             shared.pop("liquid", None)
             self.csf.liquid_normals(ctx, nb, shared)                                 # (6.4-6.6)
