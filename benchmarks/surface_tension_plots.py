@@ -6,7 +6,8 @@ into ``--out`` (default docs/figures):
 
 * ``laplace_error.png``: the Laplace-jump error against particles and wall time, YL and CSF,
   with the thesis's points;
-* ``drop_oscillation.png``: the half axis against time with the fitted damped cosine;
+* ``drop_oscillation.png``: the drop's x semi-axis (from its second moment; the half extent
+  for runs older than that monitor field) over r0 against t/T, with Eq. 6.60's damped cosine;
 * ``plateau_rayleigh.png``: the smallest and largest filament radius against t/t_c;
 * ``relaxation.png``: farthest particle over r_eq and kinetic energy against time (cube,
   coalescence);
@@ -57,7 +58,8 @@ def table(rows, keys):
     for s in rows:
         params = ", ".join(f"{k}={v}" for k, v in sorted(s.get("parameters", {}).items())
                            if k in ("method", "resolution", "L_over_dx", "r0_over_dx", "psi",
-                                    "drops", "contact_angle", "shifting"))
+                                    "drops", "contact_angle", "shifting", "viscosity")
+                           and v is not None)
         vals = []
         for k in keys:
             v = s.get("errors", {}).get(k, s.get("metrics", {}).get(k))
@@ -113,6 +115,44 @@ def plot_series(rows, out, name, x_of, ys, ylabels, xlabel):
     fig.savefig(os.path.join(out, name), dpi=110)
 
 
+def plot_oscillation(rows, out):
+    """x semi-axis / r0 against t / T (T = 2 pi / omega of Eq. 6.60) for each run, and the
+    reference c + A exp(-lambda t) cos(omega t): c the radius of the sphere of the first run's
+    particle volume, A that run's initial deviation from it."""
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    ref = None
+    for s in rows:
+        m, met = s["_monitor"], s["metrics"]
+        if not m:
+            continue
+        key = "axis_x" if "axis_x" in m[0] else "half_x"
+        r0 = 1e-3 * (1.26 if s["case"].endswith("ellipsoid") else 1.0)
+        T = 2 * np.pi / met["omega_ref"]
+        t = np.array([r["time"] for r in m])
+        y = np.array([r[key] for r in m]) / r0
+        par = s.get("parameters", {})
+        visc = par.get("viscosity") or {"csf": "stress", "young_laplace": "4.41"}.get(
+            par.get("method"), "4.38")                       # the case's defaults
+        label = (f"{par.get('method')}, r0/dx = {par.get('resolution')}, "
+                 f"viscosity {visc}: "
+                 f"omega {100 * s['errors']['omega']:.1f} %"
+                 + (f", lambda {100 * s['errors']['damping']:.0f} %" if "damping" in s["errors"] else ""))
+        ax.plot(t / T, y, label=label)
+        if ref is None and "lambda_ref" in met:
+            # the equilibrium: the sphere of the particles' volume (its moment axis is its radius)
+            c = (3 * s["particles"] * s["dx"] ** 3 / (4 * np.pi)) ** (1 / 3) / r0
+            ref = (t, c, y[0] - c, met["omega_ref"], met["lambda_ref"], T)
+    if ref is not None:
+        t, c, A, om, lam, T = ref
+        ax.plot(t / T, c + A * np.exp(-lam * t) * np.cos(om * t), "k--", label="Eq. 6.60")
+    ax.set_xlabel("t / T")
+    ax.set_ylabel("x semi-axis / r0")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "drop_oscillation.png"), dpi=110)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("roots", nargs="+")
@@ -127,7 +167,8 @@ def main(argv=None):
         key = "drop_oscillation" if key.startswith("drop_oscillation") else key
         groups.setdefault(key, []).append(s)
     keys = {"laplace_drop": ["laplace_pressure", "p_core_Pa", "shell_minus_core_rel", "p_std_inner_rel"],
-            "drop_oscillation": ["omega", "damping", "period", "omega_fit", "lambda_fit"],
+            "drop_oscillation": ["omega", "damping", "period", "omega_fit", "lambda_fit",
+                                 "lambda_fit_aspect", "lambda_fit_extent"],
             "plateau_rayleigh": ["tear_off_t_over_tc", "tear_off_vs_thesis", "r_max_end_over_r0"],
             "cube_relaxation": ["sphericity", "farthest_over_req", "kinetic_end_over_max",
                                 "mirror_asymmetry_over_dx"],
@@ -142,9 +183,7 @@ def main(argv=None):
     if "laplace_drop" in groups:
         plot_laplace(groups["laplace_drop"], args.out)
     if "drop_oscillation" in groups:
-        plot_series(groups["drop_oscillation"], args.out, "drop_oscillation.png",
-                    lambda s, r: r["time"], ["half_x", "half_y"], ["half axis x [m]", "half axis y [m]"],
-                    "t [s]")
+        plot_oscillation(groups["drop_oscillation"], args.out)
     if "plateau_rayleigh" in groups:
         plot_series(groups["plateau_rayleigh"], args.out, "plateau_rayleigh.png",
                     lambda s, r: r["time"] / s["metrics"]["t_c_s"], ["r_min_over_r0", "r_max_over_r0"],

@@ -182,7 +182,8 @@ class Scene:
     Flow (physics ``flow``): ``gravity`` (body acceleration, default 0; three numbers or a
     function of the time t returning three), ``free_surface_shepard``
     (0.95), ``max_retries`` (3, pressure solves retried with half the step), ``viscosity``
-    ("4.38", or "4.41" for the numerical density at free surfaces), ``wall_pressure``
+    ("4.38", or "4.41" for the numerical density at free surfaces, or "stress" for the
+    divergence of the Newtonian stress between liquid particles), ``wall_pressure``
     ("hydrostatic": the wall rows of Eq. 4.68 with the body force, or "4.68" as printed),
     ``wall_relaxation`` (0.5: wall rows resist liquid entering the wall; 0 = off), ``shifting``
     (particle shifting coefficient A of Lind et al. 2012; 0 = off, the default),

@@ -15,10 +15,21 @@ Scenes, as the thesis's (sigma = 0.01 N/m, rho = 1000 kg/m^3, no gravity):
   5 eta/(rho r0^2) = 25 1/s (6.60); the thesis fitted 261.5 and 22.44 1/s (7.5 %, 5.1 %) with
   33,240 particles (r0/dx = 20).
 
-Measured: the drop's half extent along x (the largest |x - x_c| of a liquid particle plus
-dx/2) sampled by the scene monitor; a damped cosine A exp(-lambda t) cos(omega t + phi) + c
-(6.62) is fitted to it (least squares, scipy).  Reports omega, lambda, the period 2 pi/omega
-and their relative errors against the reference of the shape's section.
+Viscosity (``--set viscosity=...``): the CSF drop takes the stress divergence between liquid
+particles (``"stress"``, not in the thesis: with the Morris sum of Eq. 4.38 the P2 mode damps
+at a rate 31 % of Eq. 6.60's at r0/dx = 8 and its amplitude grows at 12, docs/flow.md); the
+thesis's forms are ``"4.38"`` (its Sec. 6.2) and ``"4.41"`` (its Sec. 6.1, this case's
+default for Young-Laplace).
+
+Measured: the drop's semi-axis along x, as the axis of the ellipsoid with the liquid's second
+moment, a = sqrt(5 <(x - x_c)^2>) (the particles' own dx^2/12 included), sampled by the scene
+monitor; a damped cosine A exp(-lambda t) cos(omega t + phi) + c (6.62) is fitted to it
+(least squares, scipy).  Reports omega, lambda, the period 2 pi/omega and their relative
+errors against the reference of the shape's section.  The fit to the drop's half extent (the
+largest |x - x_c| of a liquid particle plus dx/2; ``*_extent`` metrics) is reported beside it:
+at r0/dx = 8 the amplitude, 0.08 r0, is 0.64 dx, and the extent moves in steps of the
+particles (its fit's residual is 6-10 % of the amplitude against 1.3-1.6 % for the moment),
+and so is the fit to a_x - a_yz (``*_aspect``), in which a change of volume cancels.
 
     python -m parsph cases/validation/drop_oscillation.py --set method=csf --set shape=p2
 """
@@ -32,6 +43,7 @@ PARAMETERS = dict(
     method="csf", shape=None,      # shape None: "ellipsoid" for YL, "p2" for CSF
     resolution=10.0,               # r0 / dx
     sigma=0.01, rho=1000.0, eta=None, h_over_dx=None, normal_threshold=None,
+    viscosity=None,                # None: "4.41" for YL, "stress" for CSF, "4.38" for pairwise
     periods=1.5,                   # simulated time in reference periods
     samples_per_period=40, cfl=0.25,
 )
@@ -82,9 +94,10 @@ def build(p):
 
     R = max(a, b) * 1.3 + 2 * hdx * dx
     ext = np.array([a, b, b]) * 1.05
+    viscosity = p.viscosity or {"young_laplace": "4.41", "csf": "stress"}.get(p.method, "4.38")
     scene = Scene(f"drop_oscillation_{shape}", physics=["flow", p.method], dx=dx,
                   h_over_dx=hdx, cfl=p.cfl, end_time=end, output_every=end / 6,
-                  viscosity="4.41" if p.method == "young_laplace" else "4.38",
+                  viscosity=viscosity,
                   normal_threshold=eps, domain=((-R, -R, -R), (R, R, R)),
                   monitor_every=period / p.samples_per_period)
     scene.add("drop", Mask(inside, -ext, ext), species="liquid", material=liquid)
@@ -97,21 +110,30 @@ def build(p):
         half = [run.max(d[:, k].max() if len(d) else 0.0) + 0.5 * dx for k in range(3)]
         u = run.field("u", "liquid")
         ke = 0.5 * p.rho * dx ** 3 * run.sum(np.sum(u * u))
+        m2 = [run.sum(np.sum(d[:, k] ** 2)) / n + dx * dx / 12 for k in range(3)]
         return {"half_x": half[0], "half_y": half[1], "half_z": half[2], "kinetic_J": ke,
-                "centre_x": c[0]}
+                "centre_x": c[0], "axis_x": math.sqrt(5 * m2[0]),
+                "axis_yz": math.sqrt(2.5 * (m2[1] + m2[2]))}
 
     def report(run):
         rows = run.monitor
         t = np.array([r["time"] for r in rows])
-        ax = np.array([r["half_x"] for r in rows])
-        fit = fit_damped(t, ax, omega)
+        key = "axis_x" if "axis_x" in rows[0] else "half_x"     # series of older runs: extent
+        fit = fit_damped(t, np.array([r[key] for r in rows]), omega)
+        ext = fit_damped(t, np.array([r["half_x"] for r in rows]), omega)
         metrics = {"omega_fit": fit["omega"], "lambda_fit": fit["lambda"],
+                   "omega_fit_extent": ext["omega"], "lambda_fit_extent": ext["lambda"],
+                   **aspect_fit(t, rows, omega),
+                   "fit_rms_over_amplitude": fit["rms"] / fit["A"] if fit["A"] > 0 else float("nan"),
+                   "fit_extent_rms_over_amplitude": (ext["rms"] / ext["A"] if ext["A"] > 0
+                                                     else float("nan")),
                    "period_fit_s": 2 * math.pi / fit["omega"] if fit["omega"] > 0 else float("nan"),
                    "omega_ref": omega, "lambda_ref": lam, "period_rayleigh_s": T_rayleigh,
                    "amplitude_fit": fit["A"], "fit_rms_over_dx": fit["rms"] / dx,
                    "samples": len(t), "kinetic_end_J": rows[-1]["kinetic_J"],
                    "h_over_dx": hdx, "normal_threshold": eps,
-                   "sigma_from_omega": fit["omega"] ** 2 * p.rho * r0 ** 3 / 8}
+                   "sigma_from_omega": fit["omega"] ** 2 * p.rho * r0 ** 3 / 8,
+                   "sigma_from_omega_extent": ext["omega"] ** 2 * p.rho * r0 ** 3 / 8}
         errors = {"omega": abs(fit["omega"] - omega) / omega}
         if shape == "p2":
             errors["damping"] = abs(fit["lambda"] - lam) / lam
@@ -124,6 +146,15 @@ def build(p):
     scene.monitor = monitor
     scene.report = report
     return scene
+
+
+def aspect_fit(t, rows, omega0):
+    """The damped cosine fitted to a_x - a_yz, the difference of the moment semi-axes: a change
+    of the drop's volume (the band compacting) moves both alike and drops out."""
+    if "axis_yz" not in rows[0]:
+        return {}
+    f = fit_damped(t, np.array([r["axis_x"] - r["axis_yz"] for r in rows]), omega0)
+    return {"omega_fit_aspect": f["omega"], "lambda_fit_aspect": f["lambda"]}
 
 
 def fit_damped(t, y, omega0):

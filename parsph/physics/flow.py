@@ -11,7 +11,10 @@ Predictor-corrector step (Eqs. 4.58-4.61):
 * Viscosity (4.38): f_eta,a = sum_b m_b (eta_a + eta_b)/(rho_a rho_b) F_ab u_ab (or, with the
   scene setting ``viscosity="4.41"``, divided by S_a S_b at free-surface particles), with the wall
   particles' velocity replaced by Adami's extrapolation u~_w = 2 u_w - (1/S^l_a) sum_l V_l u_l W
-  (4.70, 4.71), so walls are no-slip.
+  (4.70, 4.71), so walls are no-slip.  With ``viscosity="stress"`` (not in the thesis) the
+  liquid pairs take the divergence of the Newtonian stress instead (``viscous_stress``,
+  ``stress_divergence``: exact dissipation, traction-free free surfaces; docs/flow.md) and
+  the wall neighbours keep the sum above.
 * PPE rows, each multiplied by -1 so that the diagonal is positive:
   - liquid, S_a > threshold (bulk):  sum_b c_ab (p_a - p_b) = -sum_b (m_b/rho_a) u*_ab . grad W_ab / dt
     with c_ab = V_b 4/(rho_a + rho_b) F_ab                                            (4.48)
@@ -63,7 +66,7 @@ import numpy as np
 
 from ..errors import InputError, SimulationError
 from ..jit import njit, prange
-from ..kernels.operators import (NEIGHBOURS_ALL, NEIGHBOURS_LIQUID, f_ab, raw_normals,
+from ..kernels.operators import (NEIGHBOURS_ALL, NEIGHBOURS_LIQUID, _inv3, f_ab, raw_normals,
                                  shifting_gradient, smooth_normals)
 from ..kernels.wendland import alpha, dw, separation, w
 from ..scene import SPECIES
@@ -124,12 +127,13 @@ def wall_velocity(x, vol, u, species, Sl, indptr, indices, h, dim, out):
 
 
 @njit(parallel=True)
-def viscous_accel(x, vol, rho, eta, u, uw, species, S, thr, numerical_density, indptr, indices,
-                  h, dim, out):
+def viscous_accel(x, vol, rho, eta, u, uw, species, S, thr, numerical_density, liquid_pairs,
+                  indptr, indices, h, dim, out):
     """f_eta of Eq. 4.38 for liquid particles, wall neighbours at their velocity u~ (4.71).
 
     With ``numerical_density``, particles with S_a <= thr use Eq. 4.41 (rho = S rho_0, Eq. 4.40),
-    which damps the motion next to a free surface."""
+    which damps the motion next to a free surface.  Without ``liquid_pairs`` only the wall
+    neighbours are summed (the liquid pairs are then :func:`stress_divergence`'s)."""
     n = indptr.shape[0] - 1
     a = alpha(h, dim)
     for i in prange(n):
@@ -140,6 +144,8 @@ def viscous_accel(x, vol, rho, eta, u, uw, species, S, thr, numerical_density, i
             continue
         for p in range(indptr[i], indptr[i + 1]):
             j = indices[p]
+            if not liquid_pairs and species[j] == 0:
+                continue
             d0, d1, d2, r = separation(x, i, j)
             c = vol[j] * (eta[i] + eta[j]) / rho[i] * f_ab(r, dw(r, h, a), h)
             if numerical_density and S[i] <= thr:
@@ -152,6 +158,85 @@ def viscous_accel(x, vol, rho, eta, u, uw, species, S, thr, numerical_density, i
                 out[i, 0] += c * (u[i, 0] - uw[j, 0])
                 out[i, 1] += c * (u[i, 1] - uw[j, 1])
                 out[i, 2] += c * (u[i, 2] - uw[j, 2])
+
+
+@njit(parallel=True)
+def viscous_stress(x, vol, eta, u, species, indptr, indices, h, dim, out):
+    """M_a = sigma_a L_a for liquid particles (zero for others), flattened row-major into
+    ``out`` (n, 9): the velocity gradient G_a = sum_b V_b (u_b - u_a) (x) L_a grad W_ab over
+    liquid neighbours (Eqs. 4.13, 4.26: exact for a linear field at any arrangement, free
+    surfaces included), the viscous stress sigma_a = eta_a (G_a + G_a^T) of a Newtonian
+    incompressible liquid, and the correction matrix L_a (4.27) over the same neighbours."""
+    n = indptr.shape[0] - 1
+    a = alpha(h, dim)
+    for i in prange(n):
+        for k in range(9):
+            out[i, k] = 0.0
+        if species[i] != 0:
+            continue
+        m = np.zeros((3, 3))
+        g = np.zeros((3, 3))      # sum_b V_b (u_b - u_a) (x) grad W_ab, uncorrected
+        for p in range(indptr[i], indptr[i + 1]):
+            j = indices[p]
+            if species[j] != 0:
+                continue
+            d0, d1, d2, r = separation(x, i, j)
+            if r == 0.0:
+                continue
+            c = vol[j] * dw(r, h, a) / r       # grad W_ab = c (x_a - x_b) / V_b
+            w0, w1, w2 = c * d0, c * d1, c * d2
+            for q in range(3):
+                dq = -(d0 if q == 0 else (d1 if q == 1 else d2))     # (x_b - x_a)_q
+                duq = u[j, q] - u[i, q]
+                m[0, q] += w0 * dq
+                m[1, q] += w1 * dq
+                m[2, q] += w2 * dq
+                g[q, 0] += duq * w0
+                g[q, 1] += duq * w1
+                g[q, 2] += duq * w2
+        L = np.empty((3, 3))
+        _inv3(m, L)
+        G = np.zeros((3, 3))      # G_qk = sum_l g_ql L_kl: the corrected d u_q / d x_k
+        for q in range(3):
+            for k in range(3):
+                G[q, k] = g[q, 0] * L[k, 0] + g[q, 1] * L[k, 1] + g[q, 2] * L[k, 2]
+        for q in range(3):        # M = eta (G + G^T) L
+            for k in range(3):
+                acc = 0.0
+                for l in range(3):
+                    acc += (G[q, l] + G[l, q]) * L[l, k]
+                out[i, 3 * q + k] = eta[i] * acc
+
+
+@njit(parallel=True)
+def stress_divergence(x, vol, rho, species, M, indptr, indices, h, dim, out):
+    """Adds (1/rho_a) sum_b V_b (M_a + M_b) grad W_ab over liquid neighbours to ``out``: the
+    divergence of the viscous stress in the form whose work is exactly -sum_a V_a
+    sigma_a : G_a (M = sigma L from :func:`viscous_stress`), so the discrete dissipation is
+    2 eta e:e and a free surface, whose missing neighbours carry no stress, is traction-free."""
+    n = indptr.shape[0] - 1
+    a = alpha(h, dim)
+    for i in prange(n):
+        if species[i] != 0:
+            continue
+        f0 = 0.0
+        f1 = 0.0
+        f2 = 0.0
+        for p in range(indptr[i], indptr[i + 1]):
+            j = indices[p]
+            if species[j] != 0:
+                continue
+            d0, d1, d2, r = separation(x, i, j)
+            if r == 0.0:
+                continue
+            c = vol[j] * dw(r, h, a) / r
+            w0, w1, w2 = c * d0, c * d1, c * d2
+            f0 += (M[i, 0] + M[j, 0]) * w0 + (M[i, 1] + M[j, 1]) * w1 + (M[i, 2] + M[j, 2]) * w2
+            f1 += (M[i, 3] + M[j, 3]) * w0 + (M[i, 4] + M[j, 4]) * w1 + (M[i, 5] + M[j, 5]) * w2
+            f2 += (M[i, 6] + M[j, 6]) * w0 + (M[i, 7] + M[j, 7]) * w1 + (M[i, 8] + M[j, 8]) * w2
+        out[i, 0] += f0 / rho[i]
+        out[i, 1] += f1 / rho[i]
+        out[i, 2] += f2 / rho[i]
 
 
 @njit(inline="always")
@@ -385,7 +470,10 @@ class IncompressibleFlow(Term):
         self.gravity_of_t = gravity if callable(gravity) else None
         self.g = np.asarray(gravity(0.0) if callable(gravity) else gravity, float)
         self.thr = float(getattr(scene, "free_surface_shepard", 0.95))
-        self.numerical_density = getattr(scene, "viscosity", "4.38") == "4.41"
+        # "4.41" given on the command line arrives as a number
+        self.viscosity = str(getattr(scene, "viscosity", "4.38"))
+        self.numerical_density = self.viscosity == "4.41"
+        self.stress_form = self.viscosity == "stress"
         self.beta0 = lattice_beta(scene.h_over_dx, float(scene.dx), scene.dim)
         self.s_lattice = lattice_shepard(scene.h_over_dx)
         self.s_ref = self.s_lattice + 0.01
@@ -398,6 +486,8 @@ class IncompressibleFlow(Term):
         if self.shifting > 0 and self.shifting_surface == "tangential":
             # the liquid normals of the tangential shift (their ghosts are smoothed over)
             self.fields = dict(type(self).fields, shift_n=(np.float64, 3))
+        if self.stress_form:      # sigma L of the liquid pairs' stress divergence
+            self.fields = dict(self.fields, visc_stress=(np.float64, 9))
         self.pressure_gradient = getattr(scene, "pressure_gradient", "outer")
         self.relative_to_outer = self.pressure_gradient == "outer"
         self.solver = None
@@ -428,9 +518,10 @@ class IncompressibleFlow(Term):
         if not np.any(generated["species"] == LIQUID):
             raise InputError("blocks", "at least one liquid block for physics 'flow'",
                              "only solid and wall particles")
-        if getattr(scene, "viscosity", "4.38") not in ("4.38", "4.41"):
-            raise InputError("viscosity", "'4.38' (the default) or '4.41' (numerical density at "
-                             "the free surface)", repr(scene.viscosity))
+        if self.viscosity not in ("4.38", "4.41", "stress"):
+            raise InputError("viscosity", "'4.38' (the default), '4.41' (numerical density at "
+                             "the free surface) or 'stress' (the stress divergence between "
+                             "liquid particles)", repr(scene.viscosity))
         if getattr(scene, "wall_pressure", "hydrostatic") not in ("hydrostatic", "4.68"):
             raise InputError("wall_pressure", "'hydrostatic' (the default: wall rows balance the "
                              "body force) or '4.68' (the thesis's wall rows as printed)",
@@ -533,8 +624,15 @@ class IncompressibleFlow(Term):
         ctx.refresh(["u_wall"])
         acc = np.empty((n, 3))
         viscous_accel(p["x"], p["vol"], p["rho"], p["eta"], p["u"], p["u_wall"], p["species"],
-                      p["shepard"], self.thr, self.numerical_density, nb.indptr, nb.indices, h,
-                      dim, acc)
+                      p["shepard"], self.thr, self.numerical_density, not self.stress_form,
+                      nb.indptr, nb.indices, h, dim, acc)
+        if self.stress_form:
+            with ctx.timers("viscous_stress"):     # its own timer (also inside "flow")
+                viscous_stress(p["x"], p["vol"], p["eta"], p["u"], p["species"], nb.indptr,
+                               nb.indices, h, dim, p["visc_stress"][:n])
+                ctx.refresh(["visc_stress"])
+                stress_divergence(p["x"], p["vol"], p["rho"], p["species"], p["visc_stress"],
+                                  nb.indptr, nb.indices, h, dim, acc)
         if self.interface_terms:
             p.owned("p_ext")[:] = 0.0
             shared = {}

@@ -41,6 +41,7 @@ def test_surface_tension_one_vs_two_ranks(shared_tmp, method):
 
 SESSILE = ROOT / "cases" / "validation" / "sessile_drop.py"
 CAVITY = ROOT / "cases" / "validation" / "marangoni_cavity.py"
+OSC = ROOT / "cases" / "validation" / "drop_oscillation.py"
 
 
 @pytest.mark.mpi(min_size=2)
@@ -51,10 +52,12 @@ CAVITY = ROOT / "cases" / "validation" / "marangoni_cavity.py"
     (SESSILE, {"r0_over_dx": 5.0, "contact_angle": 60.0, "csf_force": "boundary"},
      ("curvature", "p")),
     (CAVITY, {"L_over_dx": 24.0, "ny": 8}, ("f_marangoni", "T")),
-], ids=["wetting_60", "wetting_120", "wetting_60_boundary", "marangoni"])
+    (OSC, {"resolution": 6.0}, ("p",)),
+], ids=["wetting_60", "wetting_120", "wetting_60_boundary", "marangoni", "csf_stress_viscosity"])
 def test_wetting_and_marangoni_one_vs_two_ranks(shared_tmp, case, sets, fields):
-    """Wetting (solid normals, the contact-line set, temporary solid normals: more ghost fields)
-    and Marangoni (T's ghosts, the one-layer selection) for 6 steps on one and two ranks:
+    """Wetting (solid normals, the contact-line set, temporary solid normals: more ghost fields),
+    Marangoni (T's ghosts, the one-layer selection) and the oscillating CSF drop with the
+    viscous stress divergence (its sigma L ghosts) for 6 steps on one and two ranks:
     velocities and the term's fields agree to the solver's tolerance."""
     tmp = shared_tmp / (case.stem + "_" + "_".join(f"{k}{v}" for k, v in sets.items()))
     _, s2 = one_and_two(case, tmp, sets, max_steps=6)

@@ -35,6 +35,7 @@ from parsph.api import run_case
 from tests.helpers import ROOT
 
 CUBE = ROOT / "cases" / "validation" / "cube_relaxation.py"
+OSC = ROOT / "cases" / "validation" / "drop_oscillation.py"
 
 
 def converged_every_step(out):
@@ -50,12 +51,16 @@ def sound(s, out):
     assert all(np.isfinite(v) for v in m.values()), m
 
 
-@pytest.fixture(scope="module", params=["young_laplace", "csf", "csf_boundary"])
+@pytest.fixture(scope="module", params=["young_laplace", "csf", "csf_boundary", "csf_stress"])
 def cube(request, tmp_path_factory):
+    """csf_stress: CSF with the viscous stress divergence (``viscosity="stress"``), whose
+    corrected gradient is least supported at the corners."""
     out = tmp_path_factory.mktemp("cube_" + request.param)
     sets = {"resolution": 8, "method": request.param, "end_time": 0.01}
     if request.param == "csf_boundary":
         sets.update(method="csf", csf_force="boundary")
+    if request.param == "csf_stress":
+        sets.update(method="csf", viscosity="stress")
     s = run_case(CUBE, MPI.COMM_SELF, out=str(out), sets=sets)
     return s, out
 
@@ -88,8 +93,9 @@ def test_cube_relaxes_without_blowing_up(cube):
 
 def test_cube_keeps_its_volume(cube, request):
     spacing = cube[0]["metrics"]["spacing_mean_over_dx"]
-    if request.node.callspec.params["cube"] == "csf":
+    if request.node.callspec.params["cube"] in ("csf", "csf_stress"):
         # strict expected failure: a CSF cube that stops clumping fails here, to be promoted
+        # (measured 0.65 dx with 4.38, 0.60 with the stress divergence)
         assert spacing <= 0.7, "the CSF cube no longer clumps: make this check a plain one"
         pytest.xfail("CSF: free-surface layers clump (docs/validation.md)")
     assert spacing > 0.7, spacing
@@ -127,6 +133,31 @@ def test_plateau_rayleigh_through_tear_off(jet):
     # (measured 0.008 dx at 5 t_c, 2e-8 dx without shifting; docs/validation.md), while a
     # one-sided error (a ghost, a sign) would move it by a sizeable part of dx
     assert m["centre_drift_yz_over_dx"] < 0.05
+
+
+def test_viscous_drop_with_the_stress_divergence_creeps_back(tmp_path):
+    """The P2 drop (r0/dx = 6) at eta = 1 Pa s with ``viscosity="stress"``: the viscous limit
+    h^2 rho/(2 eta) sets the step (explicit in time, on corrected gradients whose correction
+    matrices are largest at the sparse surface).  The mode is overdamped: the x semi-axis
+    creeps back monotonically (measured 1.1017 -> 1.0950 mm over 0.3 periods; the run is 0.1) and the kinetic
+    energy stays below the surface energy the P2 deformation holds, sigma 4 pi r0^2 (2/5)
+    eps^2 = 3.2e-10 J at eps = 0.08 (measured 3.3e-11 J over 0.3 periods: CSF's spurious
+    currents, of order sigma/eta).  An explicit instability grows by orders of magnitude within
+    a few steps."""
+    s = run_case(OSC, MPI.COMM_SELF, out=str(tmp_path),
+                 sets={"resolution": 6.0, "eta": 1.0, "periods": 0.1})
+    # (no fit: 0.1 periods are too few samples for one, so the metrics are not all numbers)
+    assert s["status"] == "completed"
+    assert s["terms"]["flow"]["retries"] == 0 and converged_every_step(tmp_path)
+    with open(tmp_path / "monitor_steps.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) >= 4
+    a = [float(r["axis_x"]) for r in rows]
+    assert np.all(np.isfinite(a))
+    assert all(b <= c + 1e-9 for b, c in zip(a[1:], a[:-1])), a
+    assert a[-1] < a[0]
+    area_energy = 0.01 * 4 * math.pi * (1e-3) ** 2 * 0.4 * 0.08 ** 2
+    assert max(float(r["kinetic_J"]) for r in rows) < area_energy
 
 
 def test_plateau_rayleigh_keeps_its_volume(jet):

@@ -43,31 +43,33 @@ def test_laplace_pressure_jump(tmp_path, method, scaling, bound, spacing):
 
 
 def test_csf_drop_oscillation_frequency_and_damping(tmp_path):
-    """r0/dx = 8, 1.5 periods: the fitted frequency within 12 % of Eq. 6.60 (measured 8.5 %,
-    9.9 % at r0/dx = 12; thesis 7.5 % at r0/dx = 20).  The damping is a strict expected
-    failure: the P2 mode hardly damps (lambda 3.7 1/s against 25; at r0/dx = 12 the amplitude
-    even grows).  With the band curvature's old correction matrix (L^l) it was 15.5 % off at
-    r0/dx = 8 but 88 % at 12: the coarse drop's compaction noise had supplied the damping
-    (docs/surface_tension.md, "CSF curvature over the band").  A potential flow has no
-    Laplacian of velocity inside, so its viscous damping is the free surface's stress, which
-    the truncated viscous sum (4.38) does not carry; not fixed."""
+    """r0/dx = 8, 1.5 periods, with the case's viscous stress divergence (``viscosity="stress"``):
+    the x semi-axis (from the second moment) oscillates within 5 % of Eq. 6.60's omega and
+    damps within 15 % of its lambda.  Measured 0.6 % and 4.7 % (3.4 % for the fit to
+    a_x - a_yz; thesis 7.5 % and 5.1 % at r0/dx = 20).  With the Morris sum of Eq. 4.38 lambda
+    was -2.5 1/s against 25 (the amplitude grows), with 4.41 -1.6: both fail the damping bound
+    by a factor of seven.  The margin covers the resolution's spread (r0/dx = 12: 3.7 % and
+    32 %, docs/validation.md is the table)."""
     s = run_case(OSC, MPI.COMM_SELF, out=str(tmp_path), sets={"resolution": 8.0})
-    e = s["errors"]
-    assert e["omega"] < 0.12, e
-    assert s["metrics"]["fit_rms_over_dx"] < 0.2      # the damped cosine describes the motion
-    assert e["damping"] >= 0.25, "the CSF drop damps within 25 % now: make this check plain"
-    pytest.xfail("CSF oscillation: the P2 mode hardly damps (docs/surface_tension.md)")
+    e, m = s["errors"], s["metrics"]
+    assert e["omega"] < 0.05, e
+    assert e["damping"] < 0.15, e
+    assert abs(m["lambda_fit_aspect"] - m["lambda_ref"]) < 0.15 * m["lambda_ref"], m
+    assert m["fit_rms_over_amplitude"] < 0.05, m      # the damped cosine describes the motion
+    assert s["terms"]["flow"]["retries"] == 0
 
 
 def test_pairwise_tension_oscillation_gives_its_calibrated_sigma(tmp_path):
     """The pair forces' strength comes from the mean-field Kirkwood-Buff relation, which ignores
-    the lattice's discreteness and the truncated support at the surface: the p2 drop's frequency
-    (Eq. 6.60 solved for sigma) measured 0.58 sigma at r0/dx = 8 (docs/surface_tension.md).  The
-    bounds catch a calibration off by a factor of two or a force of the wrong sign (a repulsive
-    pair force does not oscillate back)."""
+    the lattice's discreteness and the truncated support at the surface: the p2 drop's half
+    extent oscillates at a frequency that gives (Eq. 6.60 solved for sigma) 0.58 sigma at
+    r0/dx = 8 (docs/surface_tension.md).  Its second-moment axis hardly oscillates (it relaxes
+    with about 10x the viscous rate), so the extent's fit is the one asserted.  The bounds catch
+    a calibration off by a factor of two or a force of the wrong sign (a repulsive pair force
+    does not oscillate back)."""
     s = run_case(OSC, MPI.COMM_SELF, out=str(tmp_path),
                  sets={"method": "pairwise_tension", "resolution": 8.0, "periods": 2.0})
-    ratio = s["metrics"]["sigma_from_omega"] / 0.01
+    ratio = s["metrics"]["sigma_from_omega_extent"] / 0.01
     assert 0.4 < ratio < 0.8, ratio
     assert s["terms"]["flow"]["retries"] == 0
 

@@ -1,0 +1,73 @@
+"""The viscous stress divergence between liquid particles (``viscosity="stress"``, docs/flow.md).
+
+A lattice ball (free surface all round, no walls) with a linear velocity u = E x, E not
+symmetric: the corrected velocity gradient is exact for a linear field on any arrangement
+(Eqs. 4.13, 4.26), so the stress is eta (E + E^T) everywhere, and the divergence form is the
+adjoint of that gradient, so its work is exactly minus the dissipation sum_a V_a sigma_a : E.
+"""
+import numpy as np
+from mpi4py import MPI
+
+from parsph.api import prepare_case
+from parsph.kernels import SUPPORT, build_neighbours
+from parsph.physics.flow import stress_divergence, viscous_stress
+from tests.helpers import ROOT
+
+E = np.array([[2.0, 0.3, 0.0], [0.1, -1.0, 0.2], [0.0, 0.4, -1.0]])    # trace 0
+
+
+def _ball(R=6, dx=1.0, h=2.0, jitter=0.0):
+    g = np.arange(-R, R + 1) * dx
+    x = np.stack(np.meshgrid(g, g, g, indexing="ij"), -1).reshape(-1, 3).astype(float)
+    x = x[np.linalg.norm(x, axis=1) <= R * dx]
+    x += np.random.default_rng(1).uniform(-jitter, jitter, x.shape) * dx
+    ip, ind = build_neighbours(x, len(x), SUPPORT * h)
+    n = len(x)
+    return x, ip, ind, np.full(n, dx ** 3), np.zeros(n, np.int8), h
+
+
+def _apply(x, ip, ind, vol, species, h, eta=1.0, rho=1.0):
+    n = len(x)
+    u = x @ E.T
+    M = np.zeros((n, 9))
+    viscous_stress(x, vol, np.full(n, eta), u, species, ip, ind, h, 3, M)
+    f = np.zeros((n, 3))
+    stress_divergence(x, vol, np.full(n, rho), species, M, ip, ind, h, 3, f)
+    return u, M, f
+
+
+def test_stress_divergence_does_exactly_the_work_of_the_dissipation():
+    """sum_a V_a u_a . f_a = -sum_a V_a eta (E + E^T) : E to round-off, on the lattice and on a
+    jittered one (+-0.2 dx): the gradient is exact at the surface too (a missing correction
+    matrix, a transposed gradient or a divergence that is not the gradient's adjoint each miss
+    this by per cents or more).  Inside, where every neighbour has full support, the stress
+    is uniform and its divergence vanishes (to 1e-9 of the surface force)."""
+    for jitter in (0.0, 0.2):
+        x, ip, ind, vol, sp, h = _ball(jitter=jitter)
+        u, M, f = _apply(x, ip, ind, vol, sp, h)
+        power = float(np.sum(vol[:, None] * u * f))
+        dissipation = float(np.sum(vol) * np.sum((E + E.T) * E))
+        assert abs(power + dissipation) < 1e-9 * dissipation, (jitter, power, dissipation)
+    x, ip, ind, vol, sp, h = _ball(R=10)
+    u, M, f = _apply(x, ip, ind, vol, sp, h)
+    inner = np.linalg.norm(x, axis=1) < 10 - 2 * SUPPORT * h - 0.01
+    assert inner.sum() >= 1
+    assert np.abs(f[inner]).max() < 1e-9 * np.abs(f).max()
+
+
+def test_stress_divergence_leaves_a_rigid_motion_alone():
+    """A rigid rotation has no rate of strain: no stress, no force, on a jittered ball with its
+    free surface (the Morris sum of Eq. 4.38 at a truncated support is not zero for it)."""
+    x, ip, ind, vol, sp, h = _ball(jitter=0.2)
+    n = len(x)
+    W = np.array([[0.0, -1.0, 0.5], [1.0, 0.0, -0.2], [-0.5, 0.2, 0.0]])
+    M = np.zeros((n, 9))
+    viscous_stress(x, vol, np.ones(n), x @ W.T, sp, ip, ind, h, 3, M)
+    assert np.abs(M).max() < 1e-10
+
+
+def test_stress_form_allocates_its_field_only_when_declared():
+    osc = ROOT / "cases" / "validation" / "drop_oscillation.py"
+    for form in ("4.38", "stress"):
+        prep = prepare_case(osc, MPI.COMM_SELF, sets={"resolution": 4.0, "viscosity": form})
+        assert ("visc_stress" in prep.initial_particles(0, 1).fields) == (form == "stress")
