@@ -13,7 +13,10 @@ Scenes, as the thesis's (sigma = 0.01 N/m, rho = 1000 kg/m^3, no gravity):
   the x axis (6.61) with r0 = 1 mm, eta = 5e-3 Pa s, h = 2 dx, epsilon_n = 0.3/h (as its
   Laplace case).  Reference: omega = sqrt(8 sigma/(rho r0^3)) = 282.8 1/s and lambda =
   5 eta/(rho r0^2) = 25 1/s (6.60); the thesis fitted 261.5 and 22.44 1/s (7.5 %, 5.1 %) with
-  33,240 particles (r0/dx = 20).
+  33,240 particles (r0/dx = 20).  Eq. 6.60 is the limit of small Ohnesorge number; the p2
+  drop also reports the linear normal mode at its viscosity (``viscous_drop_mode``: lambda
+  21.87, omega 279.9 1/s at the default Oh = 0.05) and its errors against it
+  (``damping_normal_mode``, ``omega_normal_mode``).
 
 Viscosity (``--set viscosity=...``): the CSF drop takes the stress divergence between liquid
 particles (``"stress"``, not in the thesis: with the Morris sum of Eq. 4.38 the P2 mode damps
@@ -137,7 +140,13 @@ def build(p):
         errors = {"omega": abs(fit["omega"] - omega) / omega}
         if shape == "p2":
             errors["damping"] = abs(fit["lambda"] - lam) / lam
-            ref = (f"viscous drop (Eq. 6.60): omega = {omega:.4g} 1/s, lambda = {lam:.4g} 1/s")
+            nm_lam, nm_om = viscous_drop_mode(2, r0, p.rho, eta, p.sigma)
+            metrics.update(lambda_normal_mode=nm_lam, omega_normal_mode=nm_om)
+            errors["damping_normal_mode"] = abs(fit["lambda"] - nm_lam) / nm_lam
+            errors["omega_normal_mode"] = abs(fit["omega"] - nm_om) / nm_om
+            ref = (f"viscous drop (Eq. 6.60): omega = {omega:.4g} 1/s, lambda = {lam:.4g} 1/s; "
+                   f"the linear normal mode at this viscosity (*_normal_mode): "
+                   f"omega = {nm_om:.4g} 1/s, lambda = {nm_lam:.4g} 1/s")
         else:
             errors = {"period": abs(2 * math.pi / fit["omega"] - T_rayleigh) / T_rayleigh}
             ref = f"Rayleigh's inviscid period (Eq. 6.19) T = {T_rayleigh:.4g} s"
@@ -146,6 +155,58 @@ def build(p):
     scene.monitor = monitor
     scene.report = report
     return scene
+
+
+def viscous_drop_mode(l, R, rho, eta, sigma):
+    """Damping rate and angular frequency (lambda, omega) of the least damped mode l of a free
+    viscous drop, from the linearised Navier-Stokes equations (the characteristic equation of
+    Reid 1960 and Chandrasekhar 1961, Sec. 98, for a drop without an outer fluid).
+
+    Eq. 6.60 is its limit of small Ohnesorge number Oh = eta / sqrt(rho sigma R), where
+    lambda -> (l - 1)(2l + 1) nu / R^2 and omega -> sqrt(l (l - 1)(l + 2) sigma / (rho R^3)):
+    at this case's Oh = 0.05 the mode decays at 21.87 1/s and oscillates at 279.9 1/s (Eq.
+    6.60: 25 and 282.8).
+
+    The velocity is u = grad phi + curl curl (x chi) with phi = A r^l P_l and chi =
+    B i_l(k r) P_l, k^2 = s / nu (i_l the modified spherical Bessel function), the pressure
+    -rho s phi, the surface r = R + zeta P_l, all ~ e^(s t).  Three conditions at r = R: the
+    surface moves with the liquid, s zeta = u_r; no shear stress; the normal stress
+    -p + 2 eta du_r/dr balances the surface tension's -sigma (l - 1)(l + 2) zeta / R^2.  Their
+    determinant vanishes at s = -lambda + i omega (Newton's method from Eq. 6.60's values).
+    Meant for oscillating drops (Oh well below 0.7): for an overdamped drop the real root it
+    lands on need not be the slowest one."""
+    from scipy.special import ive
+
+    nu = eta / rho
+
+    def det(s):
+        # the B column divided by f = i_l(kR) (the root is the same; i_l itself overflows
+        # at small viscosity): f'/f from i_l' = i_(l-1) - (l + 1) i_l / z, the ratio of
+        # exponentially scaled Bessel functions I_(l-1/2) / I_(l+1/2); f''/f from the Bessel
+        # equation z^2 i'' + 2 z i' - (z^2 + l (l + 1)) i = 0
+        k = np.sqrt(s / nu)
+        z = k * R
+        f1 = k * (ive(l - 0.5, z) / ive(l + 0.5, z) - (l + 1) / z)          # f'/f
+        f2 = ((z * z + l * (l + 1)) - 2 * z * f1 / k) / (z * z) * k * k      # f''/f
+        d_f_over_r = f1 / R - 1 / R ** 2                                   # (f / r)' / f
+        dg = (2 * f1 + R * f2) / R ** 2 - 2 * (1 + R * f1) / R ** 3        # ((r f)'/r^2)'/f
+        m = np.array([
+            [l * R ** (l - 1), l * (l + 1) / R, -s],
+            [rho * s * R ** l + 2 * eta * l * (l - 1) * R ** (l - 2),
+             2 * eta * l * (l + 1) * d_f_over_r, sigma * (l - 1) * (l + 2) / R ** 2],
+            [2 * (l - 1) * R ** (l - 2), R * dg + l * (l + 1) / R ** 2, 0.0]], complex)
+        return np.linalg.det(m)
+
+    s = complex(-(l - 1) * (2 * l + 1) * nu / R ** 2,
+                math.sqrt(l * (l - 1) * (l + 2) * sigma / (rho * R ** 3)))
+    for _ in range(100):
+        ds = 1e-7 * abs(s)
+        d0 = det(s)
+        step = d0 / ((det(s + ds) - d0) / ds)
+        s -= step
+        if abs(step) < 1e-12 * abs(s):
+            break
+    return float(-s.real), float(s.imag)
 
 
 def aspect_fit(t, rows, omega0):

@@ -54,9 +54,31 @@ def test_csf_drop_oscillation_frequency_and_damping(tmp_path):
     e, m = s["errors"], s["metrics"]
     assert e["omega"] < 0.05, e
     assert e["damping"] < 0.15, e
+    # and not below the linear normal mode at this Oh = 0.05 (21.9 1/s; measured 26.2)
+    assert m["lambda_fit"] > 0.8 * m["lambda_normal_mode"], m
     assert abs(m["lambda_fit_aspect"] - m["lambda_ref"]) < 0.15 * m["lambda_ref"], m
     assert m["fit_rms_over_amplitude"] < 0.05, m      # the damped cosine describes the motion
     assert s["terms"]["flow"]["retries"] == 0
+
+
+def test_viscous_drop_normal_mode_reference():
+    """The case's second reference, the linear normal mode of a free viscous drop
+    (``viscous_drop_mode``): at small Ohnesorge number it is Eq. 6.60 (and for l = 3 Lamb's
+    (l - 1)(2l + 1) nu / R^2 = 14 nu / R^2); at the case's Oh = 0.05 it agrees with the root of
+    the same three conditions found with mpmath's Bessel functions and numerical derivatives
+    (independent code, 30 digits: lambda 21.8735, omega 279.852 1/s) to 1e-5."""
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("osc", OSC)
+    osc = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(osc)
+    R, rho, sigma = 1e-3, 1000.0, 0.01
+    for l, c in ((2, 5.0), (3, 14.0)):
+        eta = 1e-8
+        lam, om = osc.viscous_drop_mode(l, R, rho, eta, sigma)
+        assert abs(lam / (c * eta / rho / R ** 2) - 1) < 2e-3, (l, lam)
+        assert abs(om / (l * (l - 1) * (l + 2) * sigma / (rho * R ** 3)) ** 0.5 - 1) < 1e-6
+    lam, om = osc.viscous_drop_mode(2, R, rho, 5e-3, sigma)
+    assert abs(lam / 21.8735 - 1) < 1e-5 and abs(om / 279.852 - 1) < 1e-5, (lam, om)
 
 
 def test_pairwise_tension_oscillation_gives_its_calibrated_sigma(tmp_path):
