@@ -191,7 +191,9 @@ class Scene:
     others, at free surfaces, shift along the surface), ``shifting_pairing`` (Lind et al.'s
     anti-pairing factor R, 0 = off, the default; they use 0.2),
     ``pressure_gradient`` ("outer": where an interface term sets p_o, the bulk gradient 4.35
-    takes pressures relative to the p_o of the nearby free surface; "4.35": as printed).
+    takes pressures relative to the p_o of the nearby free surface; "4.35": as printed),
+    ``energy_budget`` (False; True: the flow sums the work of the viscous, interface, body
+    and pressure accelerations on the liquid, per step in flow_steps.csv and in the summary).
     Heat (physics ``heat``, docs/thermal.md): ``heat_scheme`` ("explicit", Eq. 4.64, or
     "implicit", Eq. 4.65 with the PETSc prefix ``heat_``), ``mushy_dT`` (Delta T, the half width
     of the mushy band of Eqs. 4.52-4.57, default 2 K), ``dT_control`` (None: no thermal
@@ -243,7 +245,7 @@ class Scene:
                    "laser_optics", "ray_seed", "ray_radius", "laser_shepard", "laser_mesh_radius",
                    "normal_threshold", "contact_angle", "contact_angle_solid", "monitor_every",
                    "pairwise_range", "marangoni_layer", "marangoni_delta", "shepard_scaling",
-                   "laplace_smoothing", "csf_force")
+                   "laplace_smoothing", "csf_force", "energy_budget")
 
     def __init__(self, name, *, physics, dx, end_time, h_over_dx=1.2, cfl=0.25, dim=3,
                  domain=None, periodic=(), max_steps=None, output_every=None, output_fields=None,
@@ -252,6 +254,7 @@ class Scene:
                  free_surface_shepard=0.95, max_retries=3, viscosity="4.38",
                  wall_pressure="hydrostatic", wall_relaxation=0.5, shifting=0.0,
                  shifting_surface="fixed", shifting_pairing=0.0, pressure_gradient="outer",
+                 energy_budget=False,
                  heat_scheme="explicit", mushy_dT=2.0, dT_control=None, latent_smoothing="local",
                  interface_shepard=0.95, surface_flux=None, ambient_T=300.0,
                  ambient_pressure=101325.0, lasers=(), ray_density=100.0, laser_mesh_every=5,
@@ -291,6 +294,7 @@ class Scene:
         self.shifting_surface = shifting_surface
         self.shifting_pairing = shifting_pairing
         self.pressure_gradient = pressure_gradient
+        self.energy_budget = energy_budget
         self.heat_scheme = heat_scheme
         self.mushy_dT = mushy_dT
         self.dT_control = dT_control

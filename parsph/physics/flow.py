@@ -489,6 +489,9 @@ class IncompressibleFlow(Term):
         if self.stress_form:      # sigma L of the liquid pairs' stress divergence
             self.fields = dict(self.fields, visc_stress=(np.float64, 9))
         self.pressure_gradient = getattr(scene, "pressure_gradient", "outer")
+        # energy budget (scene setting ``energy_budget``): the work of each acceleration
+        self.budget = bool(getattr(scene, "energy_budget", False))
+        self.work = dict.fromkeys(self.WORK, 0.0) if self.budget else None
         self.relative_to_outer = self.pressure_gradient == "outer"
         self.solver = None
         self.interface_terms = []
@@ -498,6 +501,10 @@ class IncompressibleFlow(Term):
         self.last_closed = False
         self.stats = {"solves": 0, "iterations": 0, "iterations_max": 0, "assemble_s": 0.0,
                       "solve_s": 0.0, "retries": 0, "closed_solves": 0}
+
+    # the accelerations whose work the energy budget sums: 4.38 (or the stress form), the
+    # interface terms (f_sigma of 4.59), the body force, the pressure (4.35-4.37)
+    WORK = ("viscous_J", "interface_J", "body_J", "pressure_J", "kinetic_J")
 
     def add_interface_term(self, term):
         """Register a term whose ``interface(ctx, nb, S, Sl, acc, shared)`` adds surface
@@ -526,6 +533,8 @@ class IncompressibleFlow(Term):
             raise InputError("wall_pressure", "'hydrostatic' (the default: wall rows balance the "
                              "body force) or '4.68' (the thesis's wall rows as printed)",
                              repr(scene.wall_pressure))
+        if getattr(scene, "energy_budget", False) not in (True, False):
+            raise InputError("energy_budget", "True or False", repr(scene.energy_budget))
         if self.pressure_gradient not in ("outer", "4.35"):
             raise InputError("pressure_gradient", "'outer' (the default: the bulk gradient 4.35 "
                              "relative to the free surface's p_o) or '4.35' (as printed)",
@@ -633,12 +642,14 @@ class IncompressibleFlow(Term):
                 ctx.refresh(["visc_stress"])
                 stress_divergence(p["x"], p["vol"], p["rho"], p["species"], p["visc_stress"],
                                   nb.indptr, nb.indices, h, dim, acc)
+        acc_visc = acc.copy() if self.budget else None
         if self.interface_terms:
             p.owned("p_ext")[:] = 0.0
             shared = {}
             for term in self.interface_terms:
                 with ctx.timers(term.name):     # the term's own timer (also inside "flow")
                     term.interface(ctx, nb, S, Sl, acc, shared)
+        acc_int = acc - acc_visc if self.budget else None
         u = p.owned("u")
         u[liquid] = p.owned("u0")[liquid] + dt * (acc[liquid] + self.g)             # (4.59)
         ctx.refresh(["u"])
@@ -693,6 +704,8 @@ class IncompressibleFlow(Term):
         pressure_accel(p["x"], p["vol"], p["rho"], p["p"], p["p_ext"], p_out, p["species"], S,
                        self.thr, nb.indptr, nb.indices, h, dim, acc)
         u[liquid] += dt * acc[liquid]                                                # (4.60)
+        if self.budget:
+            self._add_work(ctx, p, liquid, dt, acc_visc, acc_int, acc)
         # (4.61) r^{n+1} = r^n + (u^n + u^{n+1}) dt/2 = r* + (u^{n+1} - u^n) dt/2, written from
         # r* so that positions wrapped on periodic axes by update_layout stay wrapped
         x = p.owned("x")
@@ -704,6 +717,18 @@ class IncompressibleFlow(Term):
         self.a_max = max(float(np.linalg.norm(self.g)), ctx.reduce.max(local))
         if not np.all(np.isfinite(sol)):
             raise SimulationError("the pressure solution is not finite")
+
+    def _add_work(self, ctx, p, liquid, dt, a_visc, a_int, a_p):
+        """The step's work of each acceleration, m_a u_mid,a . a dt summed over the liquid with
+        u_mid = (u^n + u^{n+1}) / 2, added to the run's sums: the four add up to the change of
+        the kinetic energy (``kinetic_J``, the liquid's at the step's end) exactly, since
+        u^{n+1} - u^n is dt times their sum (Eqs. 4.59, 4.60)."""
+        m = (p.owned("vol") * p.owned("rho"))[liquid][:, None]
+        um = 0.5 * (p.owned("u0")[liquid] + p.owned("u")[liquid]) * m * dt
+        for key, a in (("viscous_J", a_visc[liquid]), ("interface_J", a_int[liquid]),
+                       ("body_J", self.g[None, :]), ("pressure_J", a_p[liquid])):
+            self.work[key] += ctx.reduce.sum(float(np.sum(um * a)))
+        self.work["kinetic_J"] = ctx.reduce.sum(float(np.sum(0.5 * m * p.owned("u")[liquid] ** 2)))
 
     def _shift(self, ctx, p, nb, liquid, S, dt):
         """Particle shifting after Lind et al. (2012), not in the thesis: delta r = -D grad C
@@ -744,10 +769,14 @@ class IncompressibleFlow(Term):
         x[bulk] -= D * grad[bulk]
 
     def state(self):
+        if self.budget:
+            return {"a_max": self.a_max, "work": dict(self.work)}
         return {"a_max": self.a_max}
 
     def restore(self, state):
         self.a_max = float(state.get("a_max", self.a_max))
+        if self.budget:
+            self.work.update(state.get("work", {}))
 
     def report(self):
         st = dict(self.stats)
@@ -755,6 +784,8 @@ class IncompressibleFlow(Term):
         st["pc_builds"] = self.solver.builds if self.solver is not None else 0
         st["pc_reused"] = self.solver.reused if self.solver is not None else 0
         st["a_max"] = self.a_max
+        if self.budget:
+            st.update(self.work)
         return st
 
     def step_record(self):
@@ -764,7 +795,8 @@ class IncompressibleFlow(Term):
         return {"iterations": i["iterations"], "residual": i["residual"],
                 "converged_reason": i["reason"], "assemble_s": i["assemble_s"],
                 "solve_s": i["solve_s"], "pc_rebuilt": int(i["pc_rebuilt"]),
-                "closed_block": int(self.last_closed), "retries_total": self.stats["retries"]}
+                "closed_block": int(self.last_closed), "retries_total": self.stats["retries"],
+                **(self.work if self.budget else {})}
 
     def log_line(self):
         if not self.last:

@@ -52,18 +52,23 @@ OSC = ROOT / "cases" / "validation" / "drop_oscillation.py"
     (SESSILE, {"r0_over_dx": 5.0, "contact_angle": 60.0, "csf_force": "boundary"},
      ("curvature", "p")),
     (CAVITY, {"L_over_dx": 24.0, "ny": 8}, ("f_marangoni", "T")),
-    (OSC, {"resolution": 6.0}, ("p",)),
+    (OSC, {"resolution": 6.0, "energy_budget": True}, ("p",)),
 ], ids=["wetting_60", "wetting_120", "wetting_60_boundary", "marangoni", "csf_stress_viscosity"])
 def test_wetting_and_marangoni_one_vs_two_ranks(shared_tmp, case, sets, fields):
     """Wetting (solid normals, the contact-line set, temporary solid normals: more ghost fields),
     Marangoni (T's ghosts, the one-layer selection) and the oscillating CSF drop with the
-    viscous stress divergence (its sigma L ghosts) for 6 steps on one and two ranks:
+    viscous stress divergence (its sigma L ghosts; and the energy budget, whose sums are
+    reductions) for 6 steps on one and two ranks:
     velocities and the term's fields agree to the solver's tolerance."""
     tmp = shared_tmp / (case.stem + "_" + "_".join(f"{k}{v}" for k, v in sets.items()))
-    _, s2 = one_and_two(case, tmp, sets, max_steps=6)
+    s1, s2 = one_and_two(case, tmp, sets, max_steps=6)
     if MPI.COMM_WORLD.rank != 0:
         return
     assert min(s2["decomposition"]["owned"]) > 0
+    if sets.get("energy_budget"):          # the budget's sums are reductions over the ranks
+        for k in ("viscous_J", "interface_J", "pressure_J", "kinetic_J"):
+            a, b = s1["terms"]["flow"][k], s2["terms"]["flow"][k]
+            assert a != 0 and abs(a - b) < 1e-6 * abs(a), (k, a, b)
     one = by_gid(latest(tmp, "one"), "u", *fields)
     two = by_gid(latest(tmp, "two"), "u", *fields)
     for name, a, b in zip(("u",) + fields, one, two):

@@ -152,3 +152,27 @@ def test_ppe_per_step_table(tmp_path):
     rows2 = list(csv.DictReader(open(out2 / "flow_steps.csv")))
     assert [int(r["step"]) for r in rows2] == list(range(1, 7))
     assert [r["iterations"] for r in rows2] == [r["iterations"] for r in rows]
+
+
+def test_energy_budget_closes_and_changes_nothing(tmp_path):
+    """``energy_budget``: the work of the viscous, interface, body and pressure accelerations
+    adds up to the liquid's kinetic energy (the oscillating CSF drop, r0/dx = 5, released from
+    rest: 10 steps) to round-off, since u^{n+1} - u^n is dt times their sum.  Switched on it
+    changes no particle (bit-identical checkpoints); off (the default) nothing of it is summed
+    or reported."""
+    osc = ROOT / "cases" / "validation" / "drop_oscillation.py"
+    sets = {"resolution": 5.0}
+    a = run_case(osc, MPI.COMM_SELF, out=str(tmp_path / "a"), sets=sets, max_steps=10)
+    b = run_case(osc, MPI.COMM_SELF, out=str(tmp_path / "b"),
+                 sets=dict(sets, energy_budget=True), max_steps=10)
+    w = b["terms"]["flow"]
+    total = w["viscous_J"] + w["interface_J"] + w["body_J"] + w["pressure_J"]
+    assert w["kinetic_J"] > 0 and w["interface_J"] > 0 and w["viscous_J"] < 0
+    assert abs(total - w["kinetic_J"]) < 1e-9 * abs(w["interface_J"]), w
+    assert "kinetic_J" not in a["terms"]["flow"]
+    with h5py.File(tmp_path / "a" / "checkpoints" / "latest.h5") as fa, \
+            h5py.File(tmp_path / "b" / "checkpoints" / "latest.h5") as fb:
+        for k in ("x", "u", "p"):
+            assert np.array_equal(fa[k][:], fb[k][:]), k
+    res = _parsph("--out", tmp_path / "c", "--set", "dx=0.1", "--set", "energy_budget=2")
+    assert res.returncode == 2 and "energy_budget" in res.stderr, res.stderr
