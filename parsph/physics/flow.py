@@ -491,7 +491,7 @@ class IncompressibleFlow(Term):
         self.pressure_gradient = getattr(scene, "pressure_gradient", "outer")
         # energy budget (scene setting ``energy_budget``): the work of each acceleration
         self.budget = bool(getattr(scene, "energy_budget", False))
-        self.work = dict.fromkeys(self.WORK, 0.0) if self.budget else None
+        self.work = dict.fromkeys(self.BUDGET, 0.0) if self.budget else None
         self.relative_to_outer = self.pressure_gradient == "outer"
         self.solver = None
         self.interface_terms = []
@@ -502,9 +502,10 @@ class IncompressibleFlow(Term):
         self.stats = {"solves": 0, "iterations": 0, "iterations_max": 0, "assemble_s": 0.0,
                       "solve_s": 0.0, "retries": 0, "closed_solves": 0}
 
-    # the accelerations whose work the energy budget sums: 4.38 (or the stress form), the
-    # interface terms (f_sigma of 4.59), the body force, the pressure (4.35-4.37)
-    WORK = ("viscous_J", "interface_J", "body_J", "pressure_J", "kinetic_J")
+    # the energy budget: the work of 4.38 (or the stress form), of the interface terms
+    # (f_sigma of 4.59), of the body force and of the pressure (4.35-4.37), and the kinetic
+    # energy of the liquid
+    BUDGET = ("viscous_J", "interface_J", "body_J", "pressure_J", "kinetic_J")
 
     def add_interface_term(self, term):
         """Register a term whose ``interface(ctx, nb, S, Sl, acc, shared)`` adds surface
