@@ -725,11 +725,15 @@ class IncompressibleFlow(Term):
         the kinetic energy (``kinetic_J``, the liquid's at the step's end) exactly, since
         u^{n+1} - u^n is dt times their sum (Eqs. 4.59, 4.60)."""
         m = (p.owned("vol") * p.owned("rho"))[liquid][:, None]
-        um = 0.5 * (p.owned("u0")[liquid] + p.owned("u")[liquid]) * m * dt
-        for key, a in (("viscous_J", a_visc[liquid]), ("interface_J", a_int[liquid]),
-                       ("body_J", self.g[None, :]), ("pressure_J", a_p[liquid])):
-            self.work[key] += ctx.reduce.sum(float(np.sum(um * a)))
-        self.work["kinetic_J"] = ctx.reduce.sum(float(np.sum(0.5 * m * p.owned("u")[liquid] ** 2)))
+        u1 = p.owned("u")[liquid]
+        um = 0.5 * (p.owned("u0")[liquid] + u1) * m * dt
+        local = [float(np.sum(um * a)) for a in (a_visc[liquid], a_int[liquid], self.g[None, :],
+                                                  a_p[liquid])]
+        local.append(float(np.sum(0.5 * m * u1 ** 2)))
+        total = ctx.reduce.sum(np.array(local))                 # one reduction for all five
+        for key, v in zip(self.BUDGET[:4], total[:4]):          # the works, summed over steps
+            self.work[key] += float(v)
+        self.work["kinetic_J"] = float(total[4])
 
     def _shift(self, ctx, p, nb, liquid, S, dt):
         """Particle shifting after Lind et al. (2012), not in the thesis: delta r = -D grad C
