@@ -67,10 +67,8 @@ def test_viscous_drop_normal_mode_reference():
     (l - 1)(2l + 1) nu / R^2 = 14 nu / R^2); at the case's Oh = 0.05 it agrees with the root of
     the same three conditions found with mpmath's Bessel functions and numerical derivatives
     (independent code, 30 digits: lambda 21.8735, omega 279.852 1/s) to 1e-5."""
-    import importlib.util
-    spec = importlib.util.spec_from_file_location("osc", OSC)
-    osc = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(osc)
+    from parsph.case import load_module
+    osc = load_module(str(OSC))
     R, rho, sigma = 1e-3, 1000.0, 0.01
     for l, c in ((2, 5.0), (3, 14.0)):
         eta = 1e-8
