@@ -27,7 +27,9 @@ Measurement (Eqs. 6.63, 6.64), from the liquid particles at the end:
     one formula; it equals 2 arctan(H/B)).
 Reports: Theta, its error against Theta_inf, H and B against 6.66/6.67, the kinetic energy
 sum 1/2 m u^2 of the liquid against time (monitor), its value at the end, the largest
-particle speed and distance from the drop's axis (ejected particles).
+particle speed and distance from the drop's axis (ejected particles), and the detached
+particles (S^l under twice the particle's own kernel weight: single particles or pairs that
+left the liquid).
 The thesis ran to t = 1 s at r0/dx = 20; the capillary time sqrt(rho r0^3/sigma) is 10 ms and
 the viscous time rho r0^2/eta 20 ms; the default end time, 50 ms, is 5 capillary times: the
 kinetic energy has fallen to a few per cent of its peak and the measured angle changes by a
@@ -176,6 +178,11 @@ def build(p):
         u = run.field("u", "liquid")
         speed = run.max(float(np.max(np.linalg.norm(u, axis=1))) if len(u) else 0.0)
         compression = bulk_compression(run, hdx)
+        # detached: liquid particles whose liquid neighbours together weigh less than the
+        # particle itself in its Shepard sum (S^l < 2 V_a W(0)): single particles or pairs
+        # that have left the liquid
+        self_weight = 21.0 / (16.0 * math.pi * hdx ** 3)          # V_a W(0) with V_a = dx^3
+        detached = run.sum(float(np.sum(run.field("shepard_l", "liquid") < 2.0 * self_weight)))
         rows = run.monitor
         ek = [row["E_kin"] for row in rows]
         late = [row["theta"] for row in rows if row["time"] >= 0.75 * p.end_time - 1e-15]
@@ -190,6 +197,7 @@ def build(p):
                    "E_kin_end": ek[-1] if ek else kinetic(run),
                    "E_kin_max": max(ek) if ek else 0.0,
                    "max_speed": speed, "farthest_over_r0": far / r0_eff,
+                   "detached_particles": detached,
                    "centre_shift_over_dx": float(np.hypot(*c)) / dx,
                    "base_over_dx": base / dx, "first_layer_count": n1,
                    "lowest_over_dx": z_low / dx,

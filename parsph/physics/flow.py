@@ -396,13 +396,17 @@ def pressure_accel(x, vol, rho, p, p_ext, pref, species, S, thr, indptr, indices
             out[i, 2] += g * d2
 
 
-def _lattice_q(h_over_dx):
-    """q = r/h of the neighbours of a site of a full cubic lattice within the support 2h."""
+def _lattice_q(h_over_dx, flat_face=False):
+    """q = r/h of the neighbours of a site of a full cubic lattice within the support 2h (with
+    ``flat_face``: of a site in the outermost layer of a flat face, the sites with z <= 0)."""
     m = int(np.ceil(2 * h_over_dx)) + 1
     g = np.arange(-m, m + 1, dtype=float)
     X, Y, Z = np.meshgrid(g, g, g, indexing="ij")
-    q = np.sqrt(X ** 2 + Y ** 2 + Z ** 2).ravel() / h_over_dx
-    return q[(q > 0) & (q < 2.0)]
+    q = np.sqrt(X ** 2 + Y ** 2 + Z ** 2) / h_over_dx
+    keep = (q > 0) & (q < 2.0)
+    if flat_face:
+        keep &= Z <= 0
+    return q[keep]
 
 
 def lattice_beta(h_over_dx, dx, dim=3):
@@ -415,9 +419,10 @@ def lattice_beta(h_over_dx, dx, dim=3):
     return float(np.sum(dx ** 3 * r * dwdr / (r * r + 0.01 * h * h)))
 
 
-def lattice_shepard(h_over_dx):
-    """S_a of Eq. 4.23 (self included) on a full cubic lattice at the given h/dx."""
-    q = _lattice_q(h_over_dx)
+def lattice_shepard(h_over_dx, flat_face=False):
+    """S_a of Eq. 4.23 (self included) on a full cubic lattice at the given h/dx (with
+    ``flat_face``: in the outermost layer of a flat lattice face)."""
+    q = _lattice_q(h_over_dx, flat_face)
     a = 21.0 / (16.0 * np.pi * h_over_dx ** 3)   # alpha_K in units of dx (V_b = dx^3)
     return float(a * (1.0 + np.sum((1 - 0.5 * q) ** 4 * (2 * q + 1))))
 

@@ -46,7 +46,7 @@ from ..kernels.operators import (NEIGHBOURS_ALL, NEIGHBOURS_LIQUID,  # noqa: F40
                                  NEIGHBOURS_SOLID, _inv3, raw_normals, smooth_normals)
 from ..kernels.wendland import alpha, dw, separation, w
 from ..scene import SPECIES
-from .flow import surface_average
+from .flow import lattice_shepard, surface_average
 from .base import Term
 
 LIQUID = SPECIES["liquid"]
@@ -147,6 +147,12 @@ def liquid_curvature(x, vol, species, nhat, nmag, tangent, indptr, indices, h, d
         Sn[i] = sn
 
 
+def flat_face_shepard(h_over_dx):
+    """S^l of a particle in the outermost layer of a flat face of a cubic lattice (the sites
+    with z <= 0 around it, itself included): 0.650 at h = 2.5 dx, 0.688 at 2 dx."""
+    return lattice_shepard(h_over_dx, flat_face=True)
+
+
 def _angle(scene, key, default=None):
     val = getattr(scene, key, default)
     if val is None:
@@ -182,7 +188,14 @@ class _Interface(Term):
                              "the thesis uses 0.1-0.3)", eps)
         self.eps = self.eps_h / scene.h
         scaling = getattr(scene, "shepard_scaling", None)
-        self.shepard_scaling = self.SHEPARD_SCALING if scaling is None else bool(scaling)
+        if scaling is None:
+            scaling = self.SHEPARD_SCALING
+        if not (isinstance(scaling, (bool, np.bool_)) or scaling == "flat"):
+            raise InputError("shepard_scaling", "True (the (1 + 1/S) of Eqs. 6.15 / 6.28), False "
+                             "(2, Eq. 6.2) or 'flat' (2 where S^l is at least a flat lattice "
+                             "face's, 1 + S_flat/S^l below)", repr(scaling))
+        self.shepard_scaling = scaling if scaling == "flat" else bool(scaling)
+        self.s_flat = flat_face_shepard(scene.h / scene.dx) if scaling == "flat" else None
         self.smoothing = bool(getattr(scene, "laplace_smoothing", True))
         self.stats = {"calls": 0, "time_s": 0.0, "surface_max": 0, "kept_normals_max": 0}
 
@@ -232,6 +245,18 @@ class _Interface(Term):
             shared["liquid"] = True
         return ctx.particles["n_hat"], ctx.particles["n_mag"]
 
+    def factor(self, S_model, Sl):
+        """The Shepard factor of the Laplace pressure: 1 + 1/S (Eqs. 6.15, 6.28, with the
+        model's own S), 2 (Eq. 6.2) or, with ``shepard_scaling="flat"``,
+        1 + max(1, S_flat / S^l): 2 wherever the liquid Shepard sum is at least that of the
+        outermost layer of a flat lattice face, larger where the kernel sees fewer liquid
+        neighbours than a flat face (corners, edges, threads thinner than the kernel)."""
+        if self.shepard_scaling is True:
+            return 1.0 + 1.0 / np.where(S_model > 0, S_model, 1.0)
+        if self.shepard_scaling is False:
+            return np.full(np.shape(S_model), 2.0)
+        return 1.0 + np.maximum(1.0, self.s_flat / np.where(Sl > 0, Sl, self.s_flat))
+
     def _boundary_pressure(self, ctx, nb, S, dp):
         """p_o = p_amb + Delta p' on the owned free-surface liquid rows (S <= the flow's
         threshold; Eq. 6.16), from ``dp`` (Delta p' per owned particle); with
@@ -279,10 +304,7 @@ class YoungLaplace(_Interface):
                          nb.indices, ctx.h, ctx.dim, p["curvature"][:n], p["shepard_n"][:n])
         kappa = p.owned("curvature")
         sig = self.sigma(p)
-        if self.shepard_scaling:
-            dp = sig * kappa * (1.0 + 1.0 / np.where(Sl > 0, Sl, 1.0))              # (6.15)
-        else:
-            dp = 2.0 * sig * kappa                                                  # (6.2)
+        dp = sig * kappa * self.factor(Sl, Sl)                                 # (6.15)
         surface = self._boundary_pressure(ctx, nb, S, dp)
         self._record(ctx, t0, surface.sum(), (nmag[:n] > 0).sum())
 
@@ -301,7 +323,15 @@ class CSF(_Interface):
     Eq. 6.28's force across it is kept as a force on the liquid particles with solid
     neighbours (S_a - S^l_a > 1e-3): f - (f . m^) m^, m^ the unit normal of Eq. 6.31 from all
     neighbours (the direction of the p_o term of Eq. 4.36 there).  That part is what the
-    wetting normals (6.37-6.50) turn towards Theta_inf."""
+    wetting normals (6.37-6.50) turn towards Theta_inf.
+
+    ``concave_guard`` (scene, default False; not in the thesis): where a particle's Shepard sum
+    over all neighbours (walls included) is below S_flat, that of the outermost layer of a flat
+    lattice face (:func:`flat_face_shepard`), its neighbourhood holds less than a half-space
+    and cannot be concave, and a negative curvature there is taken as 0.  At the rim of a thin
+    wetting film (15 degrees at r0/dx = 6-8) the curvature of such sparse particles came out
+    concave, and Eq. 6.28, with its 1 + 1/S of up to 6 there, pushed them off the film
+    (docs/wetting.md, "Table 6.1's angles")."""
 
     name = "csf"
     material_properties = ("sigma",)
@@ -317,6 +347,12 @@ class CSF(_Interface):
             raise InputError("csf_force", "'body' (Eq. 6.28 on the particles with a kept "
                              "normal, the thesis) or 'boundary' (its normal part as the "
                              "free-surface rows' p_o)", repr(self.force))
+        guard = getattr(scene, "concave_guard", False)
+        if not isinstance(guard, (bool, np.bool_)):
+            raise InputError("concave_guard", "True or False", repr(guard))
+        self.guard = flat_face_shepard(scene.h / scene.dx) if guard else None
+        if guard:
+            self.stats["guarded_max"] = 0
         if self.force == "boundary":
             self.fields = dict(NORMAL_FIELDS, laplace=(np.float64, 1))
             self.output = ("curvature", "n_hat", "p_ext")
@@ -338,14 +374,15 @@ class CSF(_Interface):
             liquid_curvature(p["x"], p["vol"], p["species"], nhat, nmag, False, nb.indptr,
                              nb.indices, ctx.h, ctx.dim, p["curvature"][:n], p["shepard_n"][:n])
         kappa = p.owned("curvature")
+        if self.guard is not None:
+            guarded = (S < self.guard) & (kappa < 0.0) & (nmag[:n] > 0)
+            kappa = np.where(guarded, 0.0, kappa)
+            self.stats["guarded_max"] = max(self.stats["guarded_max"], int(guarded.sum()))
         Sn = p.owned("shepard_n")
         kept = nmag[:n] > 0
         sig = self.sigma(p)
         scale = np.zeros(n)
-        if self.shepard_scaling:
-            scale[kept] = 1.0 + 1.0 / Sn[kept]                                        # (6.28)
-        else:
-            scale[kept] = 2.0                                                         # (6.27)
+        scale[kept] = self.factor(Sn[kept], Sl[kept])                                 # (6.28)
         if self.force == "boundary":
             dp = scale * sig * kappa
             surface = self._boundary_pressure(ctx, nb, S, dp)

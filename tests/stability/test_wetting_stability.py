@@ -1,18 +1,22 @@
-"""Hard cases for ``wetting`` (cases/validation/sessile_drop.py) at r0/dx = 6, 20 ms (about 75
-steps, 4-5 capillary-wave periods of the drop's support): a thin film (Theta_inf = 15
+"""Hard cases for ``wetting`` (cases/validation/sessile_drop.py) at r0/dx = 6 with the
+``concave_guard`` (CSF: no concave curvature where S_a < S_flat): a thin film (Theta_inf = 15
 degrees, the wetting branch; its equilibrium height 0.28 r0 is below the kernel radius
-r_max = 0.83 r0, the case the 0.995 guard of Sec. 6.2.1.1 is for) and a non-wetting drop
-(150 degrees, the branch of Sec. 6.2.1.2 where the thesis reports its largest error).
+r_max = 0.83 r0, the case the 0.995 guard of Sec. 6.2.1.1 is for) to 30 ms, and a non-wetting
+drop (150 degrees, the branch of Sec. 6.2.1.2 where the thesis reports its largest error) to
+20 ms (about 75 steps, 4-5 capillary-wave periods of the drop's support).
 
 They must stay sound: every pressure solve converged without a retry, no NaN, no particle
 lost or ejected (none farther from the drop's axis and the wall than the equilibrium base
-radius plus 2 r_max), the kinetic energy a small fraction of the surface energy scale
+radius plus 2 r_max, and none detached: without the guard the film's rim sheds single
+particles upwards from about 20 ms on, 16 by 30 ms, while the farthest of them is still
+within that distance), the kinetic energy a small fraction of the surface energy scale
 sigma pi r0^2 (3.1e-8 J), the liquid's volume kept (the particle count, and the Shepard sum
 of the particles with full support within 2 % of the lattice value).
 At r0/dx = 6 no particle of the 150-degree drop has full support, so its volume check is
-the particle count alone.  Both run with CSF's body force (the thesis) and with its normal part
-as the boundary pressure (``csf_force="boundary"``; 27 s and 14 s).  Measured (loaded 2-core VM, one rank, 76 steps each): 15 degrees
-93-145 s, 150 degrees 42-44 s; see the comments at the asserts.
+the particle count alone.  Both run with CSF's body force (the thesis) and with its normal
+part as the boundary pressure (``csf_force="boundary"``).  Measured (2-core VM with four runs
+sharing it, one rank): 15 degrees 92-96 s (112 steps), 150 degrees 27-29 s (76 steps); see
+the comments at the asserts.
 """
 import csv
 import math
@@ -36,11 +40,12 @@ def test_wetting_stays_sound(tmp_path, angle, force, pc_reuse):
     """``force``: ``csf_force``, the thesis's body force or its normal part as the boundary
     pressure p_o (docs/surface_tension.md, "CSF as a boundary pressure")."""
     out = tmp_path / f"w{int(angle)}"
+    end = 0.03 if angle < 90 else 0.02
     s = run_case(CASE, MPI.COMM_SELF, out=str(out),
-                 sets={"contact_angle": angle, "r0_over_dx": 6.0, "end_time": 0.02,
-                       "samples": 10, "csf_force": force})
+                 sets={"contact_angle": angle, "r0_over_dx": 6.0, "end_time": end,
+                       "samples": 10, "csf_force": force, "concave_guard": True})
     m, st = s["metrics"], s["terms"]["flow"]
-    assert s["status"] == "completed" and s["sim_time"] == pytest.approx(0.02)
+    assert s["status"] == "completed" and s["sim_time"] == pytest.approx(end)
     assert st["retries"] == 0 and st["solves"] == s["steps"]
     with open(out / "flow_steps.csv") as f:
         reasons = [float(row["converged_reason"]) for row in csv.DictReader(f)]
@@ -49,6 +54,11 @@ def test_wetting_stays_sound(tmp_path, angle, force, pc_reuse):
     assert m["liquid_particles"] == 456 == s["particles_by_species"]["liquid"]   # none lost
     bound = m["B_exact_over_r0"] + 2 * 5 / 6.0                   # B + 2 r_max, in r0
     assert m["farthest_over_r0"] < bound          # measured 1.34 (15) and 1.01 (150)
+    # no particle has left the liquid: without the concave guard the 15-degree film's rim
+    # sheds single particles upwards from about 20 ms on (16 by 25 ms, docs/wetting.md)
+    assert m["detached_particles"] == 0
+    if angle < 90:
+        assert s["terms"]["csf"]["guarded_max"] > 0       # the guard acted on the film
     assert m["E_kin_max"] < 0.05 * SURFACE_ENERGY  # measured 1.2 % and 1.5 % (boundary 1.2, 2.2)
     if force == "boundary" and angle == 150.0:
         # strict expected failure: with the boundary pressure the small non-wetting ball

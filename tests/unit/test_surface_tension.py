@@ -113,6 +113,9 @@ def test_tangent_trace_of_a_known_tensor():
     ({"sigma": -0.01}, "sigma"),
     ({"method": "both"}, "method"),
     ({"method": "csf", "csf_force": "both"}, "csf_force"),
+    ({"shepard_scaling": "round"}, "shepard_scaling"),
+    ({"shepard_scaling": 1}, "shepard_scaling"),
+    ({"method": "csf", "concave_guard": "yes"}, "concave_guard"),
 ])
 def test_bad_surface_tension_input(sets, what):
     with pytest.raises(InputError) as e:
@@ -281,6 +284,39 @@ def test_laplace_smoothing_is_an_average_over_the_surface_band():
     surface_average(X, vol, v, sp, S, 0.95, nb.indptr, nb.indices, h, 3, out)
     assert out[band].min() >= v[band].min() and out[band].max() <= v[band].max()
     assert np.std(out[band]) < np.std(v[band])
+
+
+@pytest.mark.parametrize("hdx", [2.0, 2.5])
+def test_flat_face_shepard_is_the_top_layer_of_a_lattice_slab(hdx):
+    """S_flat of shepard_scaling="flat" is the kernel's own Shepard sum S^l at the middle of the
+    top face of a lattice slab (shepard_split over real particles), and the factor is 2 from
+    there up and 1 + S_flat/S^l below: on a lattice sphere's outermost particles (S^l under
+    the flat face's) it exceeds 2, and by less than the thesis's 1 + 1/S."""
+    res = 8
+    dx, h = 1.0 / res, hdx / res
+    g = (np.arange(-12, 13)) * dx
+    X = np.array(np.meshgrid(g, g, g[g <= 0.0], indexing="ij")).reshape(3, -1).T
+    n = len(X)
+    vol, sp = np.full(n, dx ** 3), np.zeros(n, np.int8)
+    nb = NeighbourList(X, n, 2 * h)
+    S, Sl = np.zeros(n), np.zeros(n)
+    shepard_split(X, vol, sp, nb.indptr, nb.indices, h, 3, S, Sl)
+    top = np.argmin(np.linalg.norm(X, axis=1))                  # (0, 0, 0), far from the sides
+    s_flat = st.flat_face_shepard(hdx)
+    assert s_flat == pytest.approx(Sl[top], rel=1e-12)
+    assert s_flat == pytest.approx({2.0: 0.6880, 2.5: 0.6501}[hdx], abs=1e-4)
+
+    class Scene:
+        h, dx, shepard_scaling = hdx / res, 1.0 / res, "flat"
+    term = st.YoungLaplace(Scene())
+    s = np.array([1.0, 0.95, s_flat, 0.5 * s_flat, 0.25 * s_flat])
+    assert np.allclose(term.factor(s, s), [2, 2, 2, 3, 5])
+    sph = lattice_sphere(10, hdx, 0.1, False)
+    outer = sph["Sl"] <= s_flat
+    assert outer.sum() > 100
+    f = term.factor(sph["Sl"], sph["Sl"])
+    assert np.all(f[outer] >= 2.0) and np.all(f[~outer] == 2.0)
+    assert np.all(f[outer] < 1.0 + 1.0 / sph["Sl"][outer])
 
 
 def test_bad_pressure_gradient_is_refused():
