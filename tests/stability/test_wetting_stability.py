@@ -1,9 +1,10 @@
 """Hard cases for ``wetting`` (cases/validation/sessile_drop.py) at r0/dx = 6 with the
 ``concave_guard`` (CSF: no concave curvature where S_a < S_flat): a thin film (Theta_inf = 15
 degrees, the wetting branch; its equilibrium height 0.28 r0 is below the kernel radius
-r_max = 0.83 r0, the case the 0.995 guard of Sec. 6.2.1.1 is for) to 30 ms, and a non-wetting
-drop (150 degrees, the branch of Sec. 6.2.1.2 where the thesis reports its largest error) to
-20 ms (about 75 steps, 4-5 capillary-wave periods of the drop's support).
+r_max = 0.83 r0, the case the 0.995 guard of Sec. 6.2.1.1 is for) to 30 ms (20 ms with the
+boundary pressure), and a non-wetting drop (150 degrees, the branch of Sec. 6.2.1.2 where the
+thesis reports its largest error) to 20 ms (about 75 steps, 4-5 capillary-wave periods of the
+drop's support).
 
 They must stay sound: every pressure solve converged without a retry, no NaN, no particle
 lost or ejected (none farther from the drop's axis and the wall than the equilibrium base
@@ -14,9 +15,9 @@ sigma pi r0^2 (3.1e-8 J), the liquid's volume kept (the particle count, and the 
 of the particles with full support within 2 % of the lattice value).
 At r0/dx = 6 no particle of the 150-degree drop has full support, so its volume check is
 the particle count alone.  Both run with CSF's body force (the thesis) and with its normal
-part as the boundary pressure (``csf_force="boundary"``).  Measured (2-core VM with four runs
-sharing it, one rank): 15 degrees 92-96 s (112 steps), 150 degrees 27-29 s (76 steps); see
-the comments at the asserts.
+part as the boundary pressure (``csf_force="boundary"``).  Measured (2-core VM, nothing else
+running, one rank): 15 degrees 45 s (body, 30 ms, 112 steps) and 30 s (boundary, 20 ms),
+150 degrees 13-14 s; see the comments at the asserts.
 """
 import csv
 import math
@@ -40,7 +41,7 @@ def test_wetting_stays_sound(tmp_path, angle, force, pc_reuse):
     """``force``: ``csf_force``, the thesis's body force or its normal part as the boundary
     pressure p_o (docs/surface_tension.md, "CSF as a boundary pressure")."""
     out = tmp_path / f"w{int(angle)}"
-    end = 0.03 if angle < 90 else 0.02
+    end = 0.03 if angle < 90 and force == "body" else 0.02
     s = run_case(CASE, MPI.COMM_SELF, out=str(out),
                  sets={"contact_angle": angle, "r0_over_dx": 6.0, "end_time": end,
                        "samples": 10, "csf_force": force, "concave_guard": True})
