@@ -56,7 +56,8 @@ def test_wetting_stays_sound(tmp_path, angle, force, pc_reuse):
     bound = m["B_exact_over_r0"] + 2 * 5 / 6.0                   # B + 2 r_max, in r0
     assert m["farthest_over_r0"] < bound          # measured 1.34 (15) and 1.01 (150)
     # no particle has left the liquid: without the concave guard the 15-degree film's rim
-    # sheds single particles upwards from about 20 ms on (16 by 25 ms, docs/wetting.md)
+    # sheds single particles upwards from about 20 ms on (this run without it: 16 at 30 ms,
+    # its farthest particle 2.0 r0, within the bound above; docs/wetting.md)
     assert m["detached_particles"] == 0
     if angle < 90:
         assert s["terms"]["csf"]["guarded_max"] > 0       # the guard acted on the film
