@@ -85,3 +85,13 @@ def spacing(run, dx, species="liquid"):
         s, m, k = 0.0, np.inf, 0
     n = max(run.sum(k), 1)
     return run.sum(s) / n / dx, run.min(m) / dx
+
+
+def detached(run, h_over_dx, species="liquid"):
+    """How many ``species`` particles have left the body: their neighbours of the same species
+    together weigh less than the particle itself in its Shepard sum, S^l < 2 V_a W(0) (single
+    particles or pairs).  Reads the flow's ``shepard_l`` (the liquid's Shepard sum)."""
+    from .kernels.wendland import alpha, w
+
+    own = w(0.0, h_over_dx, alpha(h_over_dx, 3))         # V_a W(0) with V_a = dx^3 = 1
+    return int(run.sum(int(np.sum(run.field("shepard_l", species) < 2.0 * own))))

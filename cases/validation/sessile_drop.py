@@ -41,7 +41,7 @@ import math
 
 import numpy as np
 
-from parsph import Cylinder, Mask, Scene, materials
+from parsph import Cylinder, Mask, Scene, analysis, materials
 from parsph.physics.flow import bulk_compression
 
 PARAMETERS = dict(
@@ -178,11 +178,7 @@ def build(p):
         u = run.field("u", "liquid")
         speed = run.max(float(np.max(np.linalg.norm(u, axis=1))) if len(u) else 0.0)
         compression = bulk_compression(run, hdx)
-        # detached: liquid particles whose liquid neighbours together weigh less than the
-        # particle itself in its Shepard sum (S^l < 2 V_a W(0)): single particles or pairs
-        # that have left the liquid
-        self_weight = 21.0 / (16.0 * math.pi * hdx ** 3)          # V_a W(0) with V_a = dx^3
-        detached = run.sum(float(np.sum(run.field("shepard_l", "liquid") < 2.0 * self_weight)))
+        detached = analysis.detached(run, hdx)      # particles that have left the liquid
         rows = run.monitor
         ek = [row["E_kin"] for row in rows]
         late = [row["theta"] for row in rows if row["time"] >= 0.75 * p.end_time - 1e-15]

@@ -350,8 +350,10 @@ class CSF(_Interface):
         guard = getattr(scene, "concave_guard", False)
         if not isinstance(guard, (bool, np.bool_)):
             raise InputError("concave_guard", "True or False", repr(guard))
-        self.guard = flat_face_shepard(scene.h / scene.dx) if guard else None
-        if guard:
+        self.guard = bool(guard)
+        if self.guard:
+            if self.s_flat is None:
+                self.s_flat = flat_face_shepard(scene.h / scene.dx)
             self.stats["guarded_max"] = 0
         if self.force == "boundary":
             self.fields = dict(NORMAL_FIELDS, laplace=(np.float64, 1))
@@ -374,12 +376,12 @@ class CSF(_Interface):
             liquid_curvature(p["x"], p["vol"], p["species"], nhat, nmag, False, nb.indptr,
                              nb.indices, ctx.h, ctx.dim, p["curvature"][:n], p["shepard_n"][:n])
         kappa = p.owned("curvature")
-        if self.guard is not None:
-            guarded = (S < self.guard) & (kappa < 0.0) & (nmag[:n] > 0)
+        kept = nmag[:n] > 0
+        if self.guard:
+            guarded = (S < self.s_flat) & (kappa < 0.0) & kept
             kappa = np.where(guarded, 0.0, kappa)
             self.stats["guarded_max"] = max(self.stats["guarded_max"], int(guarded.sum()))
         Sn = p.owned("shepard_n")
-        kept = nmag[:n] > 0
         sig = self.sigma(p)
         scale = np.zeros(n)
         scale[kept] = self.factor(Sn[kept], Sl[kept])                                 # (6.28)
