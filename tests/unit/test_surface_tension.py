@@ -168,6 +168,32 @@ def test_undeclared_surface_tension_costs_nothing(tmp_path):
         == ["young_laplace"]
 
 
+def test_undeclared_concave_guard_and_flat_factor_cost_nothing(tmp_path, monkeypatch):
+    """Without ``concave_guard`` and ``shepard_scaling="flat"`` a CSF scene never computes
+    S_flat (the lattice sum of :func:`st.flat_face_shepard` is made to fail) and reports no
+    ``guarded_max``; each setting alone computes it once, and the guard reports its count."""
+    calls = []
+
+    def refuse(h_over_dx):
+        raise AssertionError("S_flat computed in a scene that asked for neither setting")
+
+    base = {"method": "csf", "resolution": 4.0}
+    monkeypatch.setattr(st, "flat_face_shepard", refuse)
+    s = run_case(LAPLACE, MPI.COMM_SELF, out=str(tmp_path / "plain"), sets=base, max_steps=2)
+    assert s["steps"] == 2 and "guarded_max" not in s["terms"]["csf"]
+    monkeypatch.undo()
+    real = st.flat_face_shepard
+    monkeypatch.setattr(st, "flat_face_shepard", lambda hdx: calls.append(hdx) or real(hdx))
+    for name, sets in (("guard", {"concave_guard": True}),
+                       ("flat", {"shepard_scaling": "flat"}),
+                       ("both", {"concave_guard": True, "shepard_scaling": "flat"})):
+        calls.clear()
+        s = run_case(LAPLACE, MPI.COMM_SELF, out=str(tmp_path / name), sets=dict(base, **sets),
+                     max_steps=2)
+        assert calls == [2.0], (name, calls)          # once, at the CSF's h/dx
+        assert ("guarded_max" in s["terms"]["csf"]) == ("concave_guard" in sets), name
+
+
 def test_csf_as_a_boundary_pressure_balances_a_drop_at_rest(tmp_path):
     """``csf_force="boundary"`` hands CSF's normal force to the free-surface rows as p_o
     (docs/surface_tension.md, "CSF as a boundary pressure"): it allocates the band average's
