@@ -162,7 +162,8 @@ def plot(rows, out):
     d.set_title("(d) cube relaxation, Sec. 6.1.2.3", fontsize=9)
     for ax in (a, b, c, d):
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=6)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=6)
     fig.tight_layout()
     path = os.path.join(out, "shepard_flat_study.png")
     fig.savefig(path, dpi=110)
