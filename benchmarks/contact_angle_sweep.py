@@ -2,11 +2,12 @@
 
 Each RUN_DIR is a results folder of ``cases/validation/sessile_drop.py`` (its summary.json and
 monitor_steps.csv), one contact angle and one resolution each.  Writes ``contact_angle_sweep.png``
-into ``--out`` (default docs/figures): (a) the measured angle (Eqs. 6.63, 6.64) against
-Theta_inf per resolution, with the thesis's band (0.8-4.4 % for 15-135 degrees, 14.3 % at 150,
+(or ``--name``) into ``--out`` (default docs/figures): (a) the measured angle (Eqs. 6.63, 6.64)
+against Theta_inf per series (a resolution; runs made with ``--set nonwetting_normals=all`` form
+a series of their own), with the thesis's band (0.8-4.4 % for 15-135 degrees, 14.3 % at 150,
 r0/dx = 20 at 1 s); (b) its relative error against Theta_inf; (c) the error against the wall
 time, one point per run; (d) the kinetic energy of the liquid against time at the finest
-resolution given.  Prints a markdown table (one row per run) and, per resolution, the mean and
+resolution given.  Prints a markdown table (one row per run) and, per series, the mean and
 largest relative error with the summed wall time.
 
     python benchmarks/contact_angle_sweep.py /tmp/sweep/a*_r6 /tmp/sweep/a*_r8 --out docs/figures
@@ -20,17 +21,26 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from surface_tension_plots import runs as summaries  # noqa: E402 (benchmarks/, this folder)
+from surface_tension_plots import settings  # noqa: E402
 
 THESIS_BAND = (0.008, 0.044)   # Fig. 6.17b, 15-135 degrees
 THESIS_150 = 0.143
+
+
+def series(s):
+    """(r0/dx, label) of a run: runs with ``nonwetting_normals=all`` form series of their own."""
+    res = s["parameters"]["r0_over_dx"]
+    label = f"r0/dx = {res:g}"
+    if settings(s).get("nonwetting_normals", "liquid") != "liquid":
+        label += ", normals from all (Theta > 90)"
+    return res, label
 
 
 def load(dirs):
     """(summary, monitor rows) of the sessile-drop runs without gravity among ``dirs``."""
     out = [(s, s["_monitor"]) for s in summaries(dirs)
            if "theta_inf_deg" in s.get("metrics", {}) and not s["metrics"].get("bond")]
-    return sorted(out, key=lambda r: (r[0]["parameters"]["r0_over_dx"],
-                                      r[0]["metrics"]["theta_inf_deg"]))
+    return sorted(out, key=lambda r: (series(r[0]), r[0]["metrics"]["theta_inf_deg"]))
 
 
 def table(runs):
@@ -45,8 +55,9 @@ def table(runs):
         ts = m["theta_solid_deg"]
         d = m.get("detached_particles")          # runs made before the metric: "-"
         detached = "-" if d is None else f"{d:.0f}"
+        variant = " (all)" if "all" in series(s)[1] else ""
         print(f"| {m['theta_inf_deg']:g} | {f'{ts:g}' if ts else '-'} | "
-              f"{s['parameters']['r0_over_dx']:g} | "
+              f"{s['parameters']['r0_over_dx']:g}{variant} | "
               f"{s['particles']:,} ({m['liquid_particles']:,.0f}) | {s['steps']} | "
               f"{1e3 * s['sim_time']:g} | {s['wall_time_s']:.0f} | "
               f"{'-' if steal is None else f'{steal:.2f} %'} | {th:.1f} | "
@@ -58,20 +69,20 @@ def table(runs):
               f"{m['farthest_over_r0']:.2f} | "
               f"{detached} |")
     print()
-    print("| r0/dx | runs | mean error | largest error (Theta_inf) | wall time, all runs |")
+    print("| series | runs | mean error | largest error (Theta_inf) | wall time, all runs |")
     print("|---|---|---|---|---|")
-    for res in sorted({s["parameters"]["r0_over_dx"] for s, _ in runs}):
-        sel = [s for s, _ in runs if s["parameters"]["r0_over_dx"] == res]
+    for key in sorted({series(s) for s, _ in runs}):
+        sel = [s for s, _ in runs if series(s) == key]
         err = np.array([s["metrics"]["theta_rel_error"] for s in sel])
         worst = sel[int(np.argmax(err))]["metrics"]["theta_inf_deg"]
         wall = sum(s["wall_time_s"] for s in sel)
-        print(f"| {res:g} | {len(sel)} | {100 * err.mean():.1f} % | {100 * err.max():.1f} % "
+        print(f"| {key[1]} | {len(sel)} | {100 * err.mean():.1f} % | {100 * err.max():.1f} % "
               f"({worst:g} deg) | {wall:.0f} s |")
 
 
 def plot(runs, path):
     fig, ax = plt.subplots(1, 4, figsize=(19, 4.4))
-    res_all = sorted({s["parameters"]["r0_over_dx"] for s, _ in runs})
+    keys = sorted({series(s) for s, _ in runs})
     th = np.linspace(10, 155, 50)
     band = np.where(th <= 135, THESIS_BAND[1], THESIS_150)
     ax[0].fill_between(th, th * (1 - band), th * (1 + band), color="0.85",
@@ -79,23 +90,24 @@ def plot(runs, path):
     ax[0].plot(th, th, "k:", lw=1)
     ax[1].fill_between(th, 100 * np.where(th <= 135, THESIS_BAND[0], 0.0), 100 * band,
                        color="0.85", label="thesis")
-    for res in res_all:
-        sel = [(s, rows) for s, rows in runs if s["parameters"]["r0_over_dx"] == res]
+    for key in keys:
+        sel = [(s, rows) for s, rows in runs if series(s) == key]
         a = [s["metrics"]["theta_inf_deg"] for s, _ in sel]
         t = [s["metrics"]["theta_deg"] for s, _ in sel]
         e = [100 * s["metrics"]["theta_rel_error"] for s, _ in sel]
         w = [s["wall_time_s"] for s, _ in sel]
-        line = ax[0].plot(a, t, "o-", label=f"r0/dx = {res:g}")
-        ax[1].plot(a, e, "o-", color=line[0].get_color(), label=f"r0/dx = {res:g}")
-        ax[2].loglog(w, e, "o", color=line[0].get_color(), label=f"r0/dx = {res:g}")
-    finest = res_all[-1]
+        line = ax[0].plot(a, t, "o-", label=key[1])
+        ax[1].plot(a, e, "o-", color=line[0].get_color(), label=key[1])
+        ax[2].loglog(w, e, "o", color=line[0].get_color(), label=key[1])
+    finest = max(k[0] for k in keys)
     cmap = plt.get_cmap("viridis")
-    sel = [(s, rows) for s, rows in runs if s["parameters"]["r0_over_dx"] == finest]
+    sel = [(s, rows) for s, rows in runs if series(s)[0] == finest]
     for k, (s, rows) in enumerate(sel):
         t = [r["time"] for r in rows[1:]]
         ax[3].semilogy(t, [max(r["E_kin"], 1e-20) for r in rows[1:]], "-",
                        color=cmap(k / max(len(sel) - 1, 1)),
-                       label=f"{s['metrics']['theta_inf_deg']:g} deg")
+                       label=f"{s['metrics']['theta_inf_deg']:g} deg"
+                       + (", all" if "all" in series(s)[1] else ""))
     ax[0].set(xlabel="Theta_inf [deg]", ylabel="measured Theta [deg]",
               title="(a) contact angle (Eqs. 6.63, 6.64) at the end")
     ax[1].set(xlabel="Theta_inf [deg]", ylabel="|Theta - Theta_inf| / Theta_inf [%]",
@@ -115,13 +127,14 @@ def main(argv=None):
     ap.add_argument("runs", nargs="+", help="results folders of sessile_drop.py")
     ap.add_argument("--out", default=os.path.join(os.path.dirname(os.path.abspath(__file__)),
                                                   "..", "docs", "figures"))
+    ap.add_argument("--name", default="contact_angle_sweep.png", help="the figure's file name")
     args = ap.parse_args(argv)
     runs = load(args.runs)
     if not runs:
         raise SystemExit("no sessile-drop summaries (without bond) among the folders given")
     table(runs)
     os.makedirs(args.out, exist_ok=True)
-    path = os.path.join(args.out, "contact_angle_sweep.png")
+    path = os.path.join(args.out, args.name)
     plot(runs, path)
     print(f"\nwrote {path}")
 

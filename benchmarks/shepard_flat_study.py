@@ -29,19 +29,10 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from surface_tension_plots import THESIS_LAPLACE, runs as summaries  # noqa: E402 (this folder)
+from surface_tension_plots import THESIS_LAPLACE, settings  # noqa: E402 (this folder)
+from surface_tension_plots import runs as summaries  # noqa: E402
 
 CASES = ("laplace_drop", "drop_oscillation", "cube_relaxation")
-
-
-def settings(s):
-    """The ``--set NAME=VALUE`` pairs of the run's command line, as a dict."""
-    cmd, out = s.get("command", []), {}
-    for flag, value in zip(cmd, cmd[1:]):
-        if flag == "--set" and "=" in value:
-            k, v = value.split("=", 1)
-            out[k] = v
-    return out
 
 
 def variant(s):

@@ -52,6 +52,16 @@ def runs(roots):
     return out
 
 
+def settings(s):
+    """The ``--set NAME=VALUE`` pairs of a run's command line (summary.json's ``command``)."""
+    cmd, out = s.get("command", []), {}
+    for flag, value in zip(cmd, cmd[1:]):
+        if flag == "--set" and "=" in value:
+            k, v = value.split("=", 1)
+            out[k] = v
+    return out
+
+
 def table(rows, keys):
     head = ["case", "parameters", "particles", "steps", "wall s", "steal %"] + keys
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]

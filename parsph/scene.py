@@ -225,6 +225,9 @@ class Scene:
     Eqs. 6.2 and 6.27; "flat": 2 where S^l is at least a flat lattice face's S_flat,
     1 + S_flat/S^l below), ``concave_guard`` (CSF, False: as the thesis; True: no concave
     curvature where S_a < S_flat, see :class:`parsph.physics.surface_tension.CSF`),
+    ``nonwetting_normals`` (wetting, Theta_inf > 90: "liquid", the liquid-only normals of
+    Eq. 6.6 as the thesis; "all": from all neighbours as Eq. 6.31, see
+    :mod:`parsph.physics.wetting`),
     ``laplace_smoothing`` (True: the Young-Laplace p_o averaged over the free-surface band;
     False: per particle as in Eq. 6.16; also for ``csf_force="boundary"``),
     ``csf_force`` ("body": the CSF force of Eq. 6.28 on the particles with a kept normal, as the
@@ -248,7 +251,8 @@ class Scene:
                    "laser_optics", "ray_seed", "ray_radius", "laser_shepard", "laser_mesh_radius",
                    "normal_threshold", "contact_angle", "contact_angle_solid", "monitor_every",
                    "pairwise_range", "marangoni_layer", "marangoni_delta", "shepard_scaling",
-                   "laplace_smoothing", "csf_force", "concave_guard", "energy_budget")
+                   "laplace_smoothing", "csf_force", "concave_guard", "nonwetting_normals",
+                   "energy_budget")
 
     def __init__(self, name, *, physics, dx, end_time, h_over_dx=1.2, cfl=0.25, dim=3,
                  domain=None, periodic=(), max_steps=None, output_every=None, output_fields=None,
@@ -266,7 +270,8 @@ class Scene:
                  normal_threshold=0.1, contact_angle=None, contact_angle_solid=None,
                  pairwise_range=2.0, marangoni_layer=None, marangoni_delta="normalised",
                  shepard_scaling=None, laplace_smoothing=True, csf_force="body",
-                 concave_guard=False, monitor=None, monitor_every=0.0, description=""):
+                 concave_guard=False, nonwetting_normals="liquid", monitor=None,
+                 monitor_every=0.0, description=""):
         self.name = str(name)
         self.physics = list(physics)
         self.dx = dx
@@ -326,6 +331,7 @@ class Scene:
         self.laplace_smoothing = laplace_smoothing
         self.csf_force = csf_force
         self.concave_guard = concave_guard
+        self.nonwetting_normals = nonwetting_normals
         self.monitor = monitor
         self.monitor_every = monitor_every
         self.description = description

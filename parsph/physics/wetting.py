@@ -53,6 +53,16 @@ Non-wetting branch, Theta_inf > 90 degrees (Sec. 6.2.1.2): the liquid-only norma
 Eqs. 6.4-6.6 (as plain CSF) are corrected at the contact line (6.47-6.50) and the curvature is
 the liquid-only divergence of Eq. 6.51 (CSF's own kernel).
 
+``nonwetting_normals`` (scene; not in the thesis): "liquid" (the default) is Eq. 6.47's n^lg,1
+as above; "all" takes the non-wetting branch's normals from all neighbours, as Eq. 6.31 does for
+the wetting branch, and keeps the rest (6.47-6.51).  With the liquid-only normals the drop's
+base, whose liquid neighbours are all above it, has a kept normal pointing into the wall: the
+base is a free surface to the CSF, its rim a convex edge whose curvature draws the contact line
+in, and the drops overshoot (105 degrees measured 135 at r0/dx = 8 and 118 at 12).  With the
+wall's particles in the sum the base's normal is that of an interior particle and is dropped by
+epsilon_n; only the contact line and the free surface carry a force (docs/wetting.md,
+"The base of a non-wetting drop").
+
 After :meth:`Wetting.curvature` the fields ``n_hat``/``n_mag`` hold the corrected normals (their
 ghosts refreshed) and ``shared["liquid"]`` is set, so later interface terms (Marangoni's
 n^lg of Eq. 6.54) use the same normals.
@@ -241,8 +251,15 @@ class Wetting(Term):
         # (as printed); -1 only for the experiment that shows the printed sign's supplement
         # angle (cases/validation/sessile_drop.py ``printed_sign``, docs/wetting.md)
         self.cos_sign = -1.0 if getattr(scene, "wetting_printed_sign", False) else 1.0
+        self.nonwetting_normals = getattr(scene, "nonwetting_normals", "liquid")
+        if self.nonwetting_normals not in self.NONWETTING_NORMALS:
+            raise InputError("nonwetting_normals", "'liquid' (Eq. 6.47's liquid-only normals, "
+                             "the thesis) or 'all' (from all neighbours, as Eq. 6.31)",
+                             repr(self.nonwetting_normals))
         self.stats = {"calls": 0, "time_s": 0.0, "contact_line_max": 0,
                       "solid_normals_max": 0}
+
+    NONWETTING_NORMALS = ("liquid", "all")
 
     def attach(self, terms):
         if "csf" not in terms:
@@ -267,6 +284,12 @@ class Wetting(Term):
     def wetting_branch(self):
         return self.theta <= 90.0
 
+    @property
+    def normals_from_all(self):
+        """Liquid normals from all neighbours (6.31): the wetting branch, and the non-wetting
+        one with ``nonwetting_normals="all"``."""
+        return self.wetting_branch or self.nonwetting_normals == "all"
+
     def _solid_normals(self, ctx, nb):
         """n^sf of Eqs. 6.33-6.35 into ``n_sf`` (owned liquid rows, unit or zero)."""
         p = ctx.particles
@@ -289,7 +312,7 @@ class Wetting(Term):
         h, dim = ctx.h, ctx.dim
         eps = self.csf.eps
         self._solid_normals(ctx, nb)
-        if self.wetting_branch:
+        if self.normals_from_all:
             raw_normals(p["x"], p["vol"], p["species"], NEIGHBOURS_ALL, True, nb.indptr,
                         nb.indices, h, dim, p["n_raw"][:n])                         # (6.31)
             ctx.refresh(["n_raw"])

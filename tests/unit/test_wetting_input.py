@@ -53,3 +53,49 @@ def test_good_wetting_scene_is_accepted():
     prep = Prepared(_scene(["flow", "csf", "wetting"], contact_angle=150.0), {}, "x.py")
     wet = next(t for t in prep.terms if t.name == "wetting")
     assert not wet.wetting_branch
+
+
+def test_bad_nonwetting_normals():
+    with pytest.raises(InputError, match="nonwetting_normals"):
+        prepare_case(SESSILE, MPI.COMM_SELF, sets={"r0_over_dx": 3.0, "contact_angle": 120.0,
+                                                   "nonwetting_normals": "wall"})
+
+
+def test_nonwetting_normals_from_all_neighbours_leave_the_base_alone(tmp_path):
+    """Non-wetting branch, one step of the 120-degree drop at r0/dx = 8: with the thesis's
+    liquid-only normals (6.47) the drop's bottom layer within 0.5 r0 = 4 dx of the axis has kept
+    normals pointing down, into the wall or turned to Eq. 6.49's angle (the
+    base is a free surface to the CSF);
+    with ``nonwetting_normals="all"`` the wall's particles fill the sum and every one of them is
+    dropped by epsilon_n (measured: the first kept one of the bottom layer is 4.7 dx from the
+    axis, 3.3 dx inside the rim, where the gas outside enters the kernel's 5 dx).  The free
+    surface above keeps its normals either way: the top layer's are kept and point up."""
+    import numpy as np
+
+    from parsph.simulation import Simulation
+
+    kept = {}
+    for mode in ("liquid", "all"):
+        prep = prepare_case(SESSILE, MPI.COMM_SELF, sets={"r0_over_dx": 8.0,
+                                                          "contact_angle": 120.0,
+                                                          "nonwetting_normals": mode},
+                            max_steps=1)
+        sim = Simulation(prep, MPI.COMM_SELF, str(tmp_path / mode), quiet=True)
+        sim.run()
+        p = sim.particles
+        liq = p.owned("species") == 0
+        x, nhat, nmag = p.owned("x")[liq], p.owned("n_hat")[liq], p.owned("n_mag")[liq]
+        dx = prep.scene.dx
+        r0 = 8.0 * dx
+        z0 = x[:, 2].min()
+        base = (x[:, 2] < z0 + 0.5 * dx) & (np.hypot(x[:, 0], x[:, 1]) < 0.5 * r0)
+        top = x[:, 2] > x[:, 2].max() - 0.5 * dx
+        assert base.sum() >= 20 and top.sum() >= 1
+        kept[mode] = (int((nmag[base] > 0).sum()), int(base.sum()))
+        assert np.all(nmag[top] > 0) and np.all(nhat[top, 2] > 0.9), mode
+        if mode == "liquid":
+            # into the wall, or, on the first layer (f = 0 in 6.48), Eq. 6.49's n_inf =
+            # t sin(120) + n^sf cos(120) with t the base's radial tilt: z = -0.5
+            assert np.all(nhat[base][nmag[base] > 0, 2] < -0.45)
+    assert kept["liquid"][0] == kept["liquid"][1], kept   # every base particle is "surface"
+    assert kept["all"][0] == 0, kept
