@@ -49,11 +49,14 @@ OSC = ROOT / "cases" / "validation" / "drop_oscillation.py"
 @pytest.mark.parametrize("case, sets, fields", [
     (SESSILE, {"r0_over_dx": 5.0, "contact_angle": 60.0}, ("curvature", "n_sf")),
     (SESSILE, {"r0_over_dx": 5.0, "contact_angle": 120.0}, ("curvature", "n_sf")),
+    (SESSILE, {"r0_over_dx": 5.0, "contact_angle": 120.0, "nonwetting_normals": "all"},
+     ("curvature", "n_sf")),
     (SESSILE, {"r0_over_dx": 5.0, "contact_angle": 60.0, "csf_force": "boundary"},
      ("curvature", "p")),
     (CAVITY, {"L_over_dx": 24.0, "ny": 8}, ("f_marangoni", "T")),
     (OSC, {"resolution": 6.0, "energy_budget": True}, ("p",)),
-], ids=["wetting_60", "wetting_120", "wetting_60_boundary", "marangoni", "csf_stress_viscosity"])
+], ids=["wetting_60", "wetting_120", "wetting_120_all", "wetting_60_boundary", "marangoni",
+        "csf_stress_viscosity"])
 def test_wetting_and_marangoni_one_vs_two_ranks(shared_tmp, case, sets, fields):
     """Wetting (solid normals, the contact-line set, temporary solid normals: more ghost fields),
     Marangoni (T's ghosts, the one-layer selection) and the oscillating CSF drop with the
