@@ -9,6 +9,16 @@
 #     BO=100 RES=30 sbatch jobscripts/sessile_bond.slurm
 #     BO=10 RES=20 END=0.1 sbatch jobscripts/sessile_bond.slurm
 #
+# Without gravity it is Table 6.1's sessile drop (Sec. 6.2.3.3) at the thesis's r0/dx = 20 and
+# 1 s: 16,776 liquid particles (the thesis's count) on 10,640 (120 degrees) to 39,300 (15
+# degrees) wall particles, by `parsph info`.  With the surface-tension step limit of r0/dx = 12
+# (9.5e-5 s) scaled by dx^1.5, about 4.4e-5 s, 23,000 steps to 1 s (an estimate, not run).
+# NORMALS=all sets nonwetting_normals (the non-wetting branch's normals from all neighbours,
+# docs/wetting.md), GUARD=True the concave guard of thin films:
+#
+#     BO=0 RES=20 END=1.0 ANGLE=120 NORMALS=all sbatch jobscripts/sessile_bond.slurm
+#     BO=0 RES=20 END=1.0 ANGLE=15 GUARD=True sbatch jobscripts/sessile_bond.slurm
+#
 # Size and cost (`python -m parsph info` for the sizes; the times are estimates, not measured
 # at this size): the case sizes its substrate (r_max = 5 dx thick) for the puddle's base
 # radius, about sqrt(2 r0^3 / (3 H_inf)) = 2.8 r0: at Bo = 100 and r0/dx = 30 that is
@@ -33,7 +43,9 @@ BO=${BO:-100}                        # Bond number rho g r0^2 / sigma (Eq. 6.68)
 RES=${RES:-30}                       # r0 / dx
 ANGLE=${ANGLE:-50}                   # Theta_inf [deg]
 END=${END:-0.05}                     # simulated time [s]
-OUT=results/sessile_bond_${BO}_${RES}
+NORMALS=${NORMALS:-liquid}           # nonwetting_normals: liquid (the thesis) or all
+GUARD=${GUARD:-False}                # concave_guard (CSF, thin films)
+OUT=results/sessile_bond_${BO}_${RES}_${ANGLE}_${NORMALS}
 VENV=${VENV:-$HOME/parsph/.venv}
 # -----------------------------------------------------------------------------
 
@@ -42,7 +54,8 @@ cd "${SLURM_SUBMIT_DIR:-.}"
 export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 NUMBA_NUM_THREADS=1
 
 SETS=(--set bond="$BO" --set r0_over_dx="$RES" --set contact_angle="$ANGLE"
-      --set end_time="$END" --set checkpoint_wall=3600)
+      --set end_time="$END" --set nonwetting_normals="$NORMALS" --set concave_guard="$GUARD"
+      --set checkpoint_wall=3600)
 
 RESTART=()
 if [[ -f "$OUT/checkpoints/latest.h5" ]]; then
