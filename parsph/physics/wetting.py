@@ -56,12 +56,13 @@ the liquid-only divergence of Eq. 6.51 (CSF's own kernel).
 ``nonwetting_normals`` (scene; not in the thesis): "liquid" (the default) is Eq. 6.47's n^lg,1
 as above; "all" takes the non-wetting branch's normals from all neighbours, as Eq. 6.31 does for
 the wetting branch, and keeps the rest (6.47-6.51).  With the liquid-only normals the drop's
-base, whose liquid neighbours are all above it, has a kept normal pointing into the wall: the
-base is a free surface to the CSF, its rim a convex edge whose curvature draws the contact line
-in, and the drops overshoot (105 degrees measured 135 at r0/dx = 8 and 118 at 12).  With the
-wall's particles in the sum the base's normal is that of an interior particle and is dropped by
-epsilon_n; only the contact line and the free surface carry a force (docs/wetting.md,
-"The base of a non-wetting drop").
+base, whose liquid neighbours are all above it, has kept normals pointing into the wall: the
+base is a free surface to the CSF, the contact-line correction turns its outer annulus to
+6.49's n_inf, a field that diverges over the base (a convex curvature that lifts the base and
+draws it in), and the drops overshoot (105 degrees measured 135 at r0/dx = 8 and 118 at 12).
+With the wall's particles in the sum the base's normal is that of an interior particle and is
+dropped by epsilon_n; only the contact line and the free surface carry a force
+(docs/wetting.md, "The base of a non-wetting drop").
 
 After :meth:`Wetting.curvature` the fields ``n_hat``/``n_mag`` hold the corrected normals (their
 ghosts refreshed) and ``shared["liquid"]`` is set, so later interface terms (Marangoni's
@@ -241,6 +242,7 @@ class Wetting(Term):
     steps = False            # CSF calls curvature() inside the flow's step (in csf's timer)
     fields = dict(NORMAL_FIELDS, n_sf=(np.float64, 3))
     output = ("n_sf",)
+    NONWETTING_NORMALS = ("liquid", "all")
 
     def __init__(self, scene):
         super().__init__(scene)
@@ -258,8 +260,6 @@ class Wetting(Term):
                              repr(self.nonwetting_normals))
         self.stats = {"calls": 0, "time_s": 0.0, "contact_line_max": 0,
                       "solid_normals_max": 0}
-
-    NONWETTING_NORMALS = ("liquid", "all")
 
     def attach(self, terms):
         if "csf" not in terms:
