@@ -7,8 +7,8 @@ against Theta_inf per series (a resolution; runs made with ``--set nonwetting_no
 a series of their own), with the thesis's band (0.8-4.4 % for 15-135 degrees, 14.3 % at 150,
 r0/dx = 20 at 1 s); (b) its relative error against Theta_inf; (c) the error against the wall
 time, one point per run; (d) the kinetic energy of the liquid against time at the finest
-resolution given (its longest runs).  Prints a markdown table (one row per run) and, per series, the mean and
-largest relative error with the summed wall time.
+resolution given (its longest runs).  Prints a markdown table (one row per run) and, per
+series, the mean and largest relative error with the summed wall time.
 
     python benchmarks/contact_angle_sweep.py /tmp/sweep/a*_r6 /tmp/sweep/a*_r8 --out docs/figures
 """
@@ -28,15 +28,17 @@ THESIS_150 = 0.143
 
 
 def series(s):
-    """(r0/dx, end time, label) of a run: runs with ``nonwetting_normals=all``, and runs to
-    another end time than the case's 50 ms, form series of their own."""
-    res, t_end = s["parameters"]["r0_over_dx"], round(1e3 * s["sim_time"], 3)
-    label = f"r0/dx = {res:g}"
-    if t_end != 50.0:
-        label += f", {t_end:g} ms"
-    if settings(s).get("nonwetting_normals", "liquid") != "liquid":
-        label += ", normals from all (Theta > 90)"
-    return res, t_end, label
+    """(r0/dx, end time [ms], normals from all) of a run: runs with
+    ``nonwetting_normals=all``, and runs to another end time than the case's 50 ms, form series
+    of their own."""
+    return (s["parameters"]["r0_over_dx"], round(1e3 * s["sim_time"], 3),
+            settings(s).get("nonwetting_normals", "liquid") == "all")
+
+
+def label(key):
+    res, t_end, from_all = key
+    return (f"r0/dx = {res:g}" + (f", {t_end:g} ms" if t_end != 50.0 else "")
+            + (", normals from all (Theta > 90)" if from_all else ""))
 
 
 def load(dirs):
@@ -58,7 +60,7 @@ def table(runs):
         ts = m["theta_solid_deg"]
         d = m.get("detached_particles")          # runs made before the metric: "-"
         detached = "-" if d is None else f"{d:.0f}"
-        variant = " (all)" if "all" in series(s)[2] else ""
+        variant = " (all)" if series(s)[2] else ""
         print(f"| {m['theta_inf_deg']:g} | {f'{ts:g}' if ts else '-'} | "
               f"{s['parameters']['r0_over_dx']:g}{variant} | "
               f"{s['particles']:,} ({m['liquid_particles']:,.0f}) | {s['steps']} | "
@@ -79,7 +81,7 @@ def table(runs):
         err = np.array([s["metrics"]["theta_rel_error"] for s in sel])
         worst = sel[int(np.argmax(err))]["metrics"]["theta_inf_deg"]
         wall = sum(s["wall_time_s"] for s in sel)
-        print(f"| {key[2]} | {len(sel)} | {100 * err.mean():.1f} % | {100 * err.max():.1f} % "
+        print(f"| {label(key)} | {len(sel)} | {100 * err.mean():.1f} % | {100 * err.max():.1f} % "
               f"({worst:g} deg) | {wall:.0f} s |")
 
 
@@ -99,9 +101,9 @@ def plot(runs, path):
         t = [s["metrics"]["theta_deg"] for s, _ in sel]
         e = [100 * s["metrics"]["theta_rel_error"] for s, _ in sel]
         w = [s["wall_time_s"] for s, _ in sel]
-        line = ax[0].plot(a, t, "o-", label=key[2])
-        ax[1].plot(a, e, "o-", color=line[0].get_color(), label=key[2])
-        ax[2].loglog(w, e, "o", color=line[0].get_color(), label=key[2])
+        line = ax[0].plot(a, t, "o-", label=label(key))
+        ax[1].plot(a, e, "o-", color=line[0].get_color(), label=label(key))
+        ax[2].loglog(w, e, "o", color=line[0].get_color(), label=label(key))
     finest = max(keys)[:2]                  # the finest resolution's longest runs
     cmap = plt.get_cmap("viridis")
     sel = [(s, rows) for s, rows in runs if series(s)[:2] == finest]
@@ -110,7 +112,7 @@ def plot(runs, path):
         ax[3].semilogy(t, [max(r["E_kin"], 1e-20) for r in rows[1:]], "-",
                        color=cmap(k / max(len(sel) - 1, 1)),
                        label=f"{s['metrics']['theta_inf_deg']:g} deg"
-                       + (", all" if "all" in series(s)[2] else ""))
+                       + (", all" if series(s)[2] else ""))
     ax[0].set(xlabel="Theta_inf [deg]", ylabel="measured Theta [deg]",
               title="(a) contact angle (Eqs. 6.63, 6.64) at the end")
     ax[1].set(xlabel="Theta_inf [deg]", ylabel="|Theta - Theta_inf| / Theta_inf [%]",

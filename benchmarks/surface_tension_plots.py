@@ -53,13 +53,12 @@ def runs(roots):
 
 
 def settings(s):
-    """The ``--set NAME=VALUE`` pairs of a run's command line (summary.json's ``command``)."""
-    cmd, out = s.get("command", []), {}
-    for flag, value in zip(cmd, cmd[1:]):
-        if flag == "--set" and "=" in value:
-            k, v = value.split("=", 1)
-            out[k] = v
-    return out
+    """The ``--set NAME=VALUE`` pairs of a run's command line (summary.json's ``command``), as
+    the command line read them (:func:`parsph.case.parse_sets`)."""
+    from parsph.case import parse_sets
+
+    cmd = s.get("command", [])
+    return parse_sets([value for flag, value in zip(cmd, cmd[1:]) if flag == "--set"])
 
 
 def table(rows, keys):
