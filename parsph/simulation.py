@@ -278,6 +278,7 @@ class Simulation:
             self.particles = prep.initial_particles(self.rank, self.size)
             self.decomp.distribute(self.particles)
             self.restarted_from = None
+            self.wall_before = 0.0
         else:
             a = prep.restart_attrs
             same = a["ranks"] == self.size
@@ -290,6 +291,10 @@ class Simulation:
             self.output_index = int(a["output_index"])
             self.next_output = float(a["next_output"])
             self.restarted_from = prep.restart
+            # wall time the run had spent before this checkpoint (None: a checkpoint that
+            # predates the attribute)
+            before = a.get("wall_time_s")
+            self.wall_before = None if before is None else float(before)
         self.prep.generated = None  # the replicated lattice is not needed once distributed
         self.neighbours = None
         self._nbr_version = -1
@@ -454,6 +459,7 @@ class Simulation:
                          physics=self.scene.physics, output_index=self.output_index,
                          next_output=self.next_output if np.isfinite(self.next_output) else 1e300,
                          reason=reason, version=__version__,
+                         wall_time_s=self._wall_total(),
                          terms={t.name: t.state() for t in self.terms})
             write_snapshot(self.comm, path, p.owned_data(), attrs, atomic=True)
             if self.rank == 0:
@@ -470,6 +476,14 @@ class Simulation:
         self.log.info(f"checkpoint ({reason}): {path}")
         return path
 
+    def _wall_total(self, wall=None):
+        """Wall time of the run's time loops so far, restarts included: the checkpoint's
+        recorded total plus this run's (``wall``, or the time since the loop started)."""
+        if wall is None:
+            t0 = getattr(self, "_t_wall0", None)
+            wall = 0.0 if t0 is None else time.perf_counter() - t0
+        return (self.wall_before or 0.0) + wall
+
     # ------------------------------------------------------------------ loop
     def _on_sigterm(self, signum, frame):
         self.sigterm = True
@@ -480,7 +494,7 @@ class Simulation:
         s.end_time = end_time
         max_steps = s.max_steps if max_steps is None else max_steps
         log = self.log
-        t_wall0 = time.perf_counter()
+        t_wall0 = self._t_wall0 = time.perf_counter()
         steal0 = read_steal()
         if self.rank == 0 and os.path.exists(os.path.join(self.out_dir, "summary.json")):
             os.remove(os.path.join(self.out_dir, "summary.json"))  # never leave a stale one
@@ -664,7 +678,9 @@ class Simulation:
             "steps": self.step,
             "steps_this_run": steps_this_run,
             "sim_time": self.t,
-            "wall_time_s": wall,
+            "wall_time_s": self._wall_total(wall),
+            "wall_time_this_run_s": wall,
+            "wall_time_before_s": self.wall_before,
             "physics": list(s.physics),
             "metrics": report.get("metrics", {}),
             "status": status,

@@ -30,14 +30,19 @@ def _fields(path):
 def test_restart_continues_bit_for_bit(tmp_path):
     straight = run_case(HEAT_CUBE, MPI.COMM_SELF, out=str(tmp_path / "a"), sets=SETS,
                         end_time=10.0, max_steps=100)
-    run_case(HEAT_CUBE, MPI.COMM_SELF, out=str(tmp_path / "b"), sets=SETS, end_time=10.0,
-             max_steps=50)
+    first = run_case(HEAT_CUBE, MPI.COMM_SELF, out=str(tmp_path / "b"), sets=SETS,
+                     end_time=10.0, max_steps=50)
     ck = tmp_path / "b" / "checkpoints" / "step_00000050.h5"
     assert ck.exists()
     resumed = run_case(HEAT_CUBE, MPI.COMM_SELF, out=str(tmp_path / "b"), sets=SETS,
                        end_time=10.0, max_steps=100, restart=str(ck))
     assert straight["steps"] == resumed["steps"] == 100
     assert resumed["steps_this_run"] == 50
+    # wall_time_s counts the restarts in, as steps does: the checkpoint carries the first
+    # part's loop time (written before its summary's clock stopped, so at most that)
+    before = resumed["wall_time_before_s"]
+    assert 0 < before <= first["wall_time_s"]
+    assert resumed["wall_time_s"] == before + resumed["wall_time_this_run_s"]
     assert resumed["sim_time"] == straight["sim_time"]
     a = _fields(tmp_path / "a" / "checkpoints" / "latest.h5")
     b = _fields(tmp_path / "b" / "checkpoints" / "latest.h5")
