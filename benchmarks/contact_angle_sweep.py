@@ -3,8 +3,8 @@
 Each RUN_DIR is a results folder of ``cases/validation/sessile_drop.py`` (its summary.json and
 monitor_steps.csv), one contact angle and one resolution each.  Writes ``contact_angle_sweep.png``
 (or ``--name``) into ``--out`` (default docs/figures): (a) the measured angle (Eqs. 6.63, 6.64)
-against Theta_inf per series (a resolution; runs made with ``--set nonwetting_normals=all`` form
-a series of their own), with the thesis's band (0.8-4.4 % for 15-135 degrees, 14.3 % at 150,
+against Theta_inf per series (a resolution; runs made with ``--set nonwetting_normals=all`` or
+``--set surface=pairwise_tension`` form series of their own), with the thesis's band (0.8-4.4 % for 15-135 degrees, 14.3 % at 150,
 r0/dx = 20 at 1 s); (b) its relative error against Theta_inf; (c) the error against the wall
 time, one point per run; (d) the kinetic energy of the liquid against time at the finest
 resolution given (its longest runs).  Prints a markdown table (one row per run) and, per
@@ -28,17 +28,29 @@ THESIS_150 = 0.143
 
 
 def series(s):
-    """(r0/dx, end time [ms], normals from all) of a run: runs with
-    ``nonwetting_normals=all``, and runs to another end time than the case's 50 ms, form series
-    of their own."""
+    """(r0/dx, end time [ms], normals from all, pair forces) of a run: runs with
+    ``nonwetting_normals=all``, runs with ``surface=pairwise_tension``, and runs to another end
+    time than the case's 50 ms, form series of their own."""
     return (s["parameters"]["r0_over_dx"], round(1e3 * s["sim_time"], 3),
-            settings(s).get("nonwetting_normals", "liquid") == "all")
+            settings(s).get("nonwetting_normals", "liquid") == "all", pairwise(s))
+
+
+def pairwise(s):
+    return s["parameters"].get("surface", "csf") == "pairwise_tension"
 
 
 def label(key):
-    res, t_end, from_all = key
+    res, t_end, from_all, pairs = key
     return (f"r0/dx = {res:g}" + (f", {t_end:g} ms" if t_end != 50.0 else "")
-            + (", normals from all (Theta > 90)" if from_all else ""))
+            + (", normals from all (Theta > 90)" if from_all else "")
+            + (", pair forces" if pairs else ""))
+
+
+def base_radius(m):
+    """The B that the run's Theta used: B_max where Theta is the extent measure, else B."""
+    extent = "theta_extent_deg" in m and m["theta_deg"] == m["theta_extent_deg"] \
+        and m["theta_deg"] != m.get("theta_layer_deg")
+    return m["B_max_over_r0"] if extent else m["B_over_r0"]
 
 
 def load(dirs):
@@ -50,7 +62,7 @@ def load(dirs):
 
 def table(runs):
     print("| Theta_inf | Theta^s | r0/dx | particles (liquid) | steps | t_end [ms] | wall [s] "
-          "| steal | Theta [deg] | error | late spread [deg] | H/r0 (6.66) | B/r0 (6.67) "
+          "| steal | Theta [deg] | error | late spread [deg] | H/r0 (6.66) | B/r0 (6.67; B_max for the extent measure) "
           "| E_kin end / max | farthest / r0 | detached |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for s, _ in runs:
@@ -60,7 +72,7 @@ def table(runs):
         ts = m["theta_solid_deg"]
         d = m.get("detached_particles")          # runs made before the metric: "-"
         detached = "-" if d is None else f"{d:.0f}"
-        variant = " (all)" if series(s)[2] else ""
+        variant = (" (all)" if series(s)[2] else "") + (" (pairs)" if pairwise(s) else "")
         print(f"| {m['theta_inf_deg']:g} | {f'{ts:g}' if ts else '-'} | "
               f"{s['parameters']['r0_over_dx']:g}{variant} | "
               f"{s['particles']:,} ({m['liquid_particles']:,.0f}) | {s['steps']} | "
@@ -69,7 +81,7 @@ def table(runs):
               f"{th - m['theta_inf_deg']:+.1f} ({100 * m['theta_rel_error']:.1f} %) | "
               f"{m['theta_late_spread_deg']:.1f} | "
               f"{m['H_over_r0']:.2f} ({m['H_exact_over_r0']:.2f}) | "
-              f"{m['B_over_r0']:.2f} ({m['B_exact_over_r0']:.2f}) | "
+              f"{base_radius(m):.2f} ({m['B_exact_over_r0']:.2f}) | "
               f"{m['E_kin_end'] / max(m['E_kin_max'], 1e-300):.1e} | "
               f"{m['farthest_over_r0']:.2f} | "
               f"{detached} |")
@@ -91,7 +103,7 @@ def plot(runs, path):
     th = np.linspace(10, 155, 50)
     band = np.where(th <= 135, THESIS_BAND[1], THESIS_150)
     ax[0].fill_between(th, th * (1 - band), th * (1 + band), color="0.85",
-                       label="thesis's error (r0/dx = 20, 1 s)")
+                       label="thesis (csf + wetting, r0/dx = 20, 1 s)")
     ax[0].plot(th, th, "k:", lw=1)
     ax[1].fill_between(th, 100 * np.where(th <= 135, THESIS_BAND[0], 0.0), 100 * band,
                        color="0.85", label="thesis")
@@ -112,7 +124,7 @@ def plot(runs, path):
         ax[3].semilogy(t, [max(r["E_kin"], 1e-20) for r in rows[1:]], "-",
                        color=cmap(k / max(len(sel) - 1, 1)),
                        label=f"{s['metrics']['theta_inf_deg']:g} deg"
-                       + (", all" if series(s)[2] else ""))
+                       + (", all" if series(s)[2] else "") + (", pairs" if pairwise(s) else ""))
     ax[0].set(xlabel="Theta_inf [deg]", ylabel="measured Theta [deg]",
               title="(a) contact angle (Eqs. 6.63, 6.64) at the end")
     ax[1].set(xlabel="Theta_inf [deg]", ylabel="|Theta - Theta_inf| / Theta_inf [%]",

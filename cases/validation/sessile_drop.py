@@ -2,7 +2,9 @@
 with ``bond`` > 0 the gravity case of Sec. 6.2.3.4).
 
 Physics: flow with ``csf`` (free-surface continuum surface force, Eqs. 6.24-6.29) and
-``wetting`` (contact angle Theta_inf at the contact line, Eqs. 6.30-6.51; docs/wetting.md).
+``wetting`` (contact angle Theta_inf at the contact line, Eqs. 6.30-6.51; docs/wetting.md),
+or, with ``surface="pairwise_tension"``, flow with the pair forces alone (the angle from the
+ratio of unlike to like attraction, docs/wetting.md "Pair forces").
 Scene: a hemisphere of radius r0 = 1 mm (the particles of the lattice of spacing dx = r0 /
 ``r0_over_dx`` with centres inside it, above the wall) resting on a disc-shaped substrate of
 wall particles, r_max = 2h = 5 dx thick, whose top face is z = 0 and whose radius is the
@@ -24,7 +26,11 @@ Measurement (Eqs. 6.63, 6.64), from the liquid particles at the end:
     stray particles, unlike the largest radius, which is reported as ``B_max_over_r0``);
   * B is the radius at the base of the sphere through the apex and (b_1, z_1);
   * Theta = pi/2 + arctan((H - r)/B) with r = (H^2 + B^2)/(2H) (both branches of 6.63 are this
-    one formula; it equals 2 arctan(H/B)).
+    one formula; it equals 2 arctan(H/B)) ("layer", ``theta_layer_deg``);
+  * "extent" (``theta_extent_deg``): the same with B = B_max, the largest radius in the lowest
+    layer + dx/2.  The pair forces of ``surface="pairwise_tension"`` (cos Theta = 2 s_ls/s_ll
+    - 1; no wetting term) leave the drop's base unlayered (particles at every height between
+    0.5 and 1.5 dx), so the layer's count is not its area there; that surface uses "extent".
 Reports: Theta, its error against Theta_inf, H and B against 6.66/6.67, the kinetic energy
 sum 1/2 m u^2 of the liquid against time (monitor), its value at the end, the largest
 particle speed and distance from the drop's axis (ejected particles), and the detached
@@ -56,6 +62,13 @@ PARAMETERS = dict(
     cfl=0.25,
     samples=40,                  # monitor samples over the run
     printed_sign=False,          # True: Eq. 6.37 as printed (- n^sf cos), to show its supplement
+    surface="csf",               # "csf" (+ wetting, the thesis) or "pairwise_tension" (the
+                                 # angle from the pair forces' ratio s_ls/s_ll, docs/wetting.md)
+    initial_shape="hemisphere",  # or "cap": the equilibrium cap of Theta_inf (6.65-6.67) with
+                                 # the hemisphere's volume, to see whether the model holds it
+    measure=None,                # theta_deg from "layer" (the base layer's area, 6.63-6.64) or
+                                 # "extent" (2 arctan(H / B_max)); None: "layer" for csf,
+                                 # "extent" for pairwise_tension (its base is not layered)
 )
 
 STUDY = {"r0_over_dx": [6.0, 8.0]}
@@ -99,7 +112,17 @@ def build(p):
     rmax = 2.0 * hdx * dx
     t = math.ceil(rmax / dx - 1e-9) * dx                   # substrate thickness r_max = 5 dx
     theta = float(p.contact_angle)
+    if p.surface not in ("csf", "pairwise_tension"):
+        from parsph.errors import InputError
+        raise InputError("surface", "'csf' (with wetting) or 'pairwise_tension'", repr(p.surface))
+    pairwise = p.surface == "pairwise_tension"
+    measure = p.measure if p.measure is not None else ("extent" if pairwise else "layer")
+    if measure not in ("layer", "extent"):
+        from parsph.errors import InputError
+        raise InputError("measure", "'layer' or 'extent'", repr(p.measure))
     theta_s = p.contact_angle_solid if p.contact_angle_solid is not None else solid_angle(theta)
+    if pairwise:
+        theta_s = None                 # the pair forces have no temporary solid normals
     g = p.bond * p.sigma / (p.rho * p.r0 ** 2)                                    # (6.68)
     # thesis-shaped reference at the nominal r0 (for the substrate size only)
     try:
@@ -120,7 +143,8 @@ def build(p):
     liquid = materials.Constant("liquid", rho=p.rho, eta=p.eta, sigma=p.sigma)
     # csf asks every material for sigma (the wall's is not used)
     wall = materials.Constant("wall", rho=p.rho, eta=p.eta, sigma=p.sigma)
-    scene = Scene("sessile_drop", physics=["flow", "csf", "wetting"], dx=dx, h_over_dx=hdx,
+    physics = ["flow", "pairwise_tension"] if pairwise else ["flow", "csf", "wetting"]
+    scene = Scene("sessile_drop", physics=physics, dx=dx, h_over_dx=hdx,
                   cfl=p.cfl, end_time=p.end_time, output_every=p.end_time / 4,
                   normal_threshold=p.normal_threshold, contact_angle=theta,
                   contact_angle_solid=theta_s, gravity=(0.0, 0.0, -g),
@@ -129,8 +153,20 @@ def build(p):
     if p.printed_sign:
         scene.wetting_printed_sign = True
     r0 = p.r0
-    scene.add("drop", Mask(lambda x: (np.sum(x ** 2, axis=1) <= r0 * r0) & (x[:, 2] > 0),
-                           (-r0, -r0, 0.0), (r0, r0, r0)), species="liquid", material=liquid)
+    if p.initial_shape == "hemisphere":
+        scene.add("drop", Mask(lambda x: (np.sum(x ** 2, axis=1) <= r0 * r0) & (x[:, 2] > 0),
+                               (-r0, -r0, 0.0), (r0, r0, r0)), species="liquid", material=liquid)
+    elif p.initial_shape == "cap":
+        rc, Hc, Bc = cap(theta, r0)
+        zc = Hc - rc                                # the sphere's centre, below z = 0 if < 90
+        reach = rc if theta >= 90.0 else Bc
+        scene.add("drop", Mask(lambda x: (x[:, 0] ** 2 + x[:, 1] ** 2 + (x[:, 2] - zc) ** 2
+                                          <= rc * rc) & (x[:, 2] > 0),
+                               (-reach, -reach, 0.0), (reach, reach, Hc)),
+                  species="liquid", material=liquid)
+    else:
+        from parsph.errors import InputError
+        raise InputError("initial_shape", "'hemisphere' or 'cap'", repr(p.initial_shape))
     scene.add("substrate", Cylinder((0.0, 0.0, -t), (0.0, 0.0, 0.0), R_plate), species="wall",
               material=wall)
 
@@ -165,16 +201,19 @@ def build(p):
         far = run.max(float(np.max(np.hypot(rad, np.maximum(x[:, 2], 0.0)))) if len(x) else 0.0)
         return H, B, b1, b_max + 0.5 * dx, far, n, c, base, n1, z_low
 
+    def angle(H, B, bmax):
+        return contact_angle_of(H, B if measure == "layer" else bmax)
+
     def monitor(run):
         H, B, b1, bmax, far, n, c, base, n1, z_low = geometry(run)
-        return {"E_kin": kinetic(run), "H": H, "B": B, "theta": contact_angle_of(H, B),
+        return {"E_kin": kinetic(run), "H": H, "B": B, "theta": angle(H, B, bmax),
                 "first_layer": n1, "lowest_over_dx": z_low / dx}
 
     def report(run):
         H, B, b1, bmax, far, n, c, base, n1, z_low = geometry(run)
         r0_eff = (3.0 * n * dx ** 3 / (2.0 * math.pi)) ** (1.0 / 3.0)
         _, H_ex, B_ex = cap(theta, r0_eff)
-        th = contact_angle_of(H, B)
+        th = angle(H, B, bmax)
         u = run.field("u", "liquid")
         speed = run.max(float(np.max(np.linalg.norm(u, axis=1))) if len(u) else 0.0)
         compression = bulk_compression(run, hdx)
@@ -183,6 +222,8 @@ def build(p):
         ek = [row["E_kin"] for row in rows]
         late = [row["theta"] for row in rows if row["time"] >= 0.75 * p.end_time - 1e-15]
         metrics = {"theta_deg": th, "theta_inf_deg": theta,
+                   "theta_layer_deg": contact_angle_of(H, B),
+                   "theta_extent_deg": contact_angle_of(H, bmax),
                    "theta_solid_deg": theta_s if theta_s is not None else 0.0,
                    "theta_error_deg": th - theta, "theta_rel_error": abs(th - theta) / theta,
                    "theta_late_spread_deg": (max(late) - min(late)) if late else 0.0,

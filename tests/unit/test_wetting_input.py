@@ -99,3 +99,31 @@ def test_nonwetting_normals_from_all_neighbours_leave_the_base_alone(tmp_path):
             assert np.all(nhat[base][nmag[base] > 0, 2] < -0.45)
     assert kept["liquid"][0] == kept["liquid"][1], kept   # every base particle is "surface"
     assert kept["all"][0] == 0, kept
+
+
+@pytest.mark.parametrize("key, value", [("surface", "wetting"), ("measure", "volume"),
+                                        ("initial_shape", "cube")])
+def test_bad_sessile_settings(key, value):
+    with pytest.raises(InputError, match=key):
+        prepare_case(SESSILE, MPI.COMM_SELF, sets={"r0_over_dx": 3.0, key: value})
+
+
+def test_sessile_cap_and_pair_forces():
+    """The equilibrium cap holds the hemisphere's volume (6.65: the particle counts differ by
+    the lattice's staircase, measured 448 and 460 against 456 for 45 and 135 degrees at
+    r0/dx = 6, 3,640 against 3,604 at 12; the bound is 5 %), and ``surface="pairwise_tension"``
+    declares the pair forces instead of csf + wetting (the angle then comes from s_ls/s_ll)."""
+    import numpy as np
+
+    def liquid(**sets):
+        prep = prepare_case(SESSILE, MPI.COMM_SELF, sets=dict(r0_over_dx=6.0, **sets))
+        return prep, int(np.sum(prep.generated["species"] == 0))
+
+    _, hemi = liquid(contact_angle=45.0)
+    for angle in (45.0, 135.0):
+        _, cap = liquid(contact_angle=angle, initial_shape="cap")
+        assert abs(cap - hemi) < 0.05 * hemi, (angle, cap, hemi)
+    prep, _ = liquid(contact_angle=120.0, surface="pairwise_tension")
+    assert list(prep.scene.physics) == ["flow", "pairwise_tension"]
+    pair = next(t for t in prep.terms if t.name == "pairwise_tension")
+    assert pair.s_ls == pytest.approx(0.25 * pair.s_ll)      # (1 + cos 120) / 2

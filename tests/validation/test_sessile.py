@@ -64,3 +64,18 @@ def test_gravity_flattens_the_drop_towards_the_capillary_limit(tmp_path, pc_reus
     m = _angle(tmp_path, 50.0, bond=10.0)
     assert 0.5 * m["H_inf_over_r0"] < m["H_over_r0"] < 0.45, m
     assert m["lowest_over_dx"] > -0.5, m                  # the wall holds it
+
+
+def test_pair_forces_set_the_angle_by_their_ratio(tmp_path, pc_reuse):
+    """``surface="pairwise_tension"``: the angle comes from s_ls/s_ll alone (no normals), and a
+    weaker adhesion gives a larger angle.  At r0/dx = 6 and 30 ms (extent measure, the base is
+    not layered) 45 and 120 degrees measured 52.5 and 80.0 (a gap of 27.5; 57 s and 39 s
+    with five runs on the two cores); the model does not follow Young's
+    relation at these resolutions (docs/wetting.md: 90 degrees gives 67 and 52 at r0/dx = 6 and
+    8), so the test bounds the order and the gap, not the values."""
+    sets = dict(surface="pairwise_tension", end_time=0.03)
+    m45 = _angle(tmp_path, 45.0, **sets)
+    m120 = _angle(tmp_path, 120.0, **sets)
+    for m in (m45, m120):
+        assert m["theta_deg"] == m["theta_extent_deg"] and m["detached_particles"] == 0, m
+    assert m120["theta_deg"] > m45["theta_deg"] + 15.0, (m45["theta_deg"], m120["theta_deg"])
