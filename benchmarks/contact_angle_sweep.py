@@ -28,11 +28,13 @@ THESIS_150 = 0.143
 
 
 def series(s):
-    """(r0/dx, end time [ms], normals from all, pair forces) of a run: runs with
-    ``nonwetting_normals=all``, runs with ``surface=pairwise_tension``, and runs to another end
-    time than the case's 50 ms, form series of their own."""
+    """(r0/dx, end time [ms], normals from all, pair forces, started as the cap) of a run:
+    runs with ``nonwetting_normals=all``, with ``surface=pairwise_tension``, with
+    ``initial_shape=cap``, and runs to another end time than the case's 50 ms, form series of
+    their own."""
     return (s["parameters"]["r0_over_dx"], round(1e3 * s["sim_time"], 3),
-            settings(s).get("nonwetting_normals", "liquid") == "all", pairwise(s))
+            settings(s).get("nonwetting_normals", "liquid") == "all", pairwise(s),
+            s["parameters"].get("initial_shape", "hemisphere") == "cap")
 
 
 def pairwise(s):
@@ -40,10 +42,20 @@ def pairwise(s):
 
 
 def label(key):
-    res, t_end, from_all, pairs = key
+    res, t_end, from_all, pairs, from_cap = key
     return (f"r0/dx = {res:g}" + (f", {t_end:g} ms" if t_end != 50.0 else "")
             + (", normals from all (Theta > 90)" if from_all else "")
-            + (", pair forces" if pairs else ""))
+            + (", pair forces" if pairs else "") + (", started as the cap" if from_cap else ""))
+
+
+def continuation_only(s):
+    """A restart whose checkpoint predates the recorded wall time: its wall_time_s is the
+    continuation's alone."""
+    return bool(s.get("restarted_from")) and s.get("wall_time_before_s") is None
+
+
+def wall_cell(s):
+    return f"{s['wall_time_s']:.0f}" + ("*" if continuation_only(s) else "")
 
 
 def base_radius(m):
@@ -72,11 +84,13 @@ def table(runs):
         ts = m["theta_solid_deg"]
         d = m.get("detached_particles")          # runs made before the metric: "-"
         detached = "-" if d is None else f"{d:.0f}"
-        variant = (" (all)" if series(s)[2] else "") + (" (pairs)" if pairwise(s) else "")
+        key = series(s)
+        variant = ((" (all)" if key[2] else "") + (" (pairs)" if key[3] else "")
+                   + (" (cap)" if key[4] else ""))
         print(f"| {m['theta_inf_deg']:g} | {f'{ts:g}' if ts else '-'} | "
               f"{s['parameters']['r0_over_dx']:g}{variant} | "
               f"{s['particles']:,} ({m['liquid_particles']:,.0f}) | {s['steps']} | "
-              f"{1e3 * s['sim_time']:g} | {s['wall_time_s']:.0f} | "
+              f"{1e3 * s['sim_time']:g} | {wall_cell(s)} | "
               f"{'-' if steal is None else f'{steal:.2f} %'} | {th:.1f} | "
               f"{th - m['theta_inf_deg']:+.1f} ({100 * m['theta_rel_error']:.1f} %) | "
               f"{m['theta_late_spread_deg']:.1f} | "
@@ -85,6 +99,9 @@ def table(runs):
               f"{m['E_kin_end'] / max(m['E_kin_max'], 1e-300):.1e} | "
               f"{m['farthest_over_r0']:.2f} | "
               f"{detached} |")
+    if any(continuation_only(s) for s, _ in runs):
+        print("\n\\* the continuation's wall time alone: its checkpoint was written before "
+              "parsph recorded the wall time so far")
     print()
     print("| series | runs | mean error | largest error (Theta_inf) | wall time, all runs |")
     print("|---|---|---|---|---|")
