@@ -48,6 +48,7 @@ import math
 import numpy as np
 
 from parsph import Cylinder, Mask, Scene, analysis, materials
+from parsph.errors import InputError
 from parsph.physics.flow import bulk_compression
 
 PARAMETERS = dict(
@@ -113,12 +114,10 @@ def build(p):
     t = math.ceil(rmax / dx - 1e-9) * dx                   # substrate thickness r_max = 5 dx
     theta = float(p.contact_angle)
     if p.surface not in ("csf", "pairwise_tension"):
-        from parsph.errors import InputError
         raise InputError("surface", "'csf' (with wetting) or 'pairwise_tension'", repr(p.surface))
     pairwise = p.surface == "pairwise_tension"
     measure = p.measure if p.measure is not None else ("extent" if pairwise else "layer")
     if measure not in ("layer", "extent"):
-        from parsph.errors import InputError
         raise InputError("measure", "'layer' or 'extent'", repr(p.measure))
     theta_s = p.contact_angle_solid if p.contact_angle_solid is not None else solid_angle(theta)
     if pairwise:
@@ -165,7 +164,6 @@ def build(p):
                                (-reach, -reach, 0.0), (reach, reach, Hc)),
                   species="liquid", material=liquid)
     else:
-        from parsph.errors import InputError
         raise InputError("initial_shape", "'hemisphere' or 'cap'", repr(p.initial_shape))
     scene.add("substrate", Cylinder((0.0, 0.0, -t), (0.0, 0.0, 0.0), R_plate), species="wall",
               material=wall)

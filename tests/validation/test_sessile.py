@@ -69,8 +69,8 @@ def test_gravity_flattens_the_drop_towards_the_capillary_limit(tmp_path, pc_reus
 def test_pair_forces_set_the_angle_by_their_ratio(tmp_path, pc_reuse):
     """``surface="pairwise_tension"``: the angle comes from s_ls/s_ll alone (no normals), and a
     weaker adhesion gives a larger angle.  At r0/dx = 6 and 30 ms (extent measure, the base is
-    not layered) 45 and 120 degrees measured 52.5 and 80.0 (a gap of 27.5; 57 s and 39 s
-    with five runs on the two cores); the model does not follow Young's
+    not layered) 45 and 120 degrees measured 52.5 and 80.0 (a gap of 27.5; the two runs take
+    37 s on a quiet machine); the model does not follow Young's
     relation at these resolutions (docs/wetting.md: 90 degrees gives 67 and 52 at r0/dx = 6 and
     8), so the test bounds the order and the gap, not the values."""
     sets = dict(surface="pairwise_tension", end_time=0.03)
