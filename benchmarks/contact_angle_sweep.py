@@ -58,11 +58,11 @@ def wall_cell(s):
     return f"{s['wall_time_s']:.0f}" + ("*" if continuation_only(s) else "")
 
 
-def base_radius(m):
-    """The B that the run's Theta used: B_max where Theta is the extent measure, else B."""
-    extent = "theta_extent_deg" in m and m["theta_deg"] == m["theta_extent_deg"] \
-        and m["theta_deg"] != m.get("theta_layer_deg")
-    return m["B_max_over_r0"] if extent else m["B_over_r0"]
+def base_radius(s):
+    """The B that the run's Theta used: B_max for the extent measure (the case's ``measure``,
+    by default "extent" for pair forces), else B."""
+    measure = s["parameters"].get("measure") or ("extent" if pairwise(s) else "layer")
+    return s["metrics"]["B_max_over_r0" if measure == "extent" else "B_over_r0"]
 
 
 def load(dirs):
@@ -95,7 +95,7 @@ def table(runs):
               f"{th - m['theta_inf_deg']:+.1f} ({100 * m['theta_rel_error']:.1f} %) | "
               f"{m['theta_late_spread_deg']:.1f} | "
               f"{m['H_over_r0']:.2f} ({m['H_exact_over_r0']:.2f}) | "
-              f"{base_radius(m):.2f} ({m['B_exact_over_r0']:.2f}) | "
+              f"{base_radius(s):.2f} ({m['B_exact_over_r0']:.2f}) | "
               f"{m['E_kin_end'] / max(m['E_kin_max'], 1e-300):.1e} | "
               f"{m['farthest_over_r0']:.2f} | "
               f"{detached} |")

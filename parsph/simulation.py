@@ -297,6 +297,7 @@ class Simulation:
             self.wall_before = None if before is None else float(before)
         self.prep.generated = None  # the replicated lattice is not needed once distributed
         self.neighbours = None
+        self._t_wall0 = None       # the time loop's start (run), for the checkpoints' wall time
         self._nbr_version = -1
         self.ctx = Context(self.particles, None, s, self.timers)
         self.ctx.refresh = self._refresh_now
@@ -480,8 +481,7 @@ class Simulation:
         """Wall time of the run's time loops so far, restarts included: the checkpoint's
         recorded total plus this run's (``wall``, or the time since the loop started)."""
         if wall is None:
-            t0 = getattr(self, "_t_wall0", None)
-            wall = 0.0 if t0 is None else time.perf_counter() - t0
+            wall = 0.0 if self._t_wall0 is None else time.perf_counter() - self._t_wall0
         return (self.wall_before or 0.0) + wall
 
     # ------------------------------------------------------------------ loop
