@@ -48,6 +48,12 @@ def label(key):
             + (", pair forces" if pairs else "") + (", started as the cap" if from_cap else ""))
 
 
+def variant(key):
+    """The short tag of a series' variants, as in the table's r0/dx column and the kinetic
+    energy's legend: " (all)", " (pairs)", " (cap)"."""
+    return "".join(f" ({tag})" for tag, on in zip(("all", "pairs", "cap"), key[2:]) if on)
+
+
 def continuation_only(s):
     """A restart whose checkpoint predates the recorded wall time: its wall_time_s is the
     continuation's alone."""
@@ -84,11 +90,8 @@ def table(runs):
         ts = m["theta_solid_deg"]
         d = m.get("detached_particles")          # runs made before the metric: "-"
         detached = "-" if d is None else f"{d:.0f}"
-        key = series(s)
-        variant = ((" (all)" if key[2] else "") + (" (pairs)" if key[3] else "")
-                   + (" (cap)" if key[4] else ""))
         print(f"| {m['theta_inf_deg']:g} | {f'{ts:g}' if ts else '-'} | "
-              f"{s['parameters']['r0_over_dx']:g}{variant} | "
+              f"{s['parameters']['r0_over_dx']:g}{variant(series(s))} | "
               f"{s['particles']:,} ({m['liquid_particles']:,.0f}) | {s['steps']} | "
               f"{1e3 * s['sim_time']:g} | {wall_cell(s)} | "
               f"{'-' if steal is None else f'{steal:.2f} %'} | {th:.1f} | "
@@ -140,8 +143,7 @@ def plot(runs, path):
         t = [r["time"] for r in rows[1:]]
         ax[3].semilogy(t, [max(r["E_kin"], 1e-20) for r in rows[1:]], "-",
                        color=cmap(k / max(len(sel) - 1, 1)),
-                       label=f"{s['metrics']['theta_inf_deg']:g} deg"
-                       + (", all" if series(s)[2] else "") + (", pairs" if pairwise(s) else ""))
+                       label=f"{s['metrics']['theta_inf_deg']:g} deg{variant(series(s))}")
     ax[0].set(xlabel="Theta_inf [deg]", ylabel="measured Theta [deg]",
               title="(a) contact angle (Eqs. 6.63, 6.64) at the end")
     ax[1].set(xlabel="Theta_inf [deg]", ylabel="|Theta - Theta_inf| / Theta_inf [%]",

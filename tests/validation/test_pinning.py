@@ -3,9 +3,12 @@ resolution: a drop pushed towards an edge where the substrate bends down by psi 
 passes it, as the thesis's does (Gibbs: the contact line passes once its angle reaches
 Theta_inf + psi = 97.5 degrees).
 
-r0/dx = 6 (456 liquid particles) to 90 ms, 117 s on one rank.  Measured: the centre of mass
-crosses the edge at 77 ms and is 0.99 r0 beyond it at 90 ms, 76 % of the liquid more than h
-down the second plane.  At this resolution the drop's front reaches the edge while it settles
+r0/dx = 6 (456 liquid particles), the body force switched on at 30 ms (the case's default of 50 ms
+is the thesis's; this drop's centre moves by 0.03 r0 in its first 30 ms) and the run
+to 70 ms, 103 s on one rank with another run on the second core (147 s for the 50 + 40 ms run
+it replaces).  Measured: the centre of mass crosses the edge at 57 ms and is 0.99 r0 beyond it
+at 70 ms, 75 % of the liquid more than h down the second plane (0.99 r0 and 76 % 40 ms after
+the switch with the 50 ms settle too).  At this resolution the drop's front reaches the edge while it settles
 (the wetting model spreads the coarse drop beyond its 75-degree cap), so only the outcome is
 checked; docs/validation.md has r0/dx = 8 and 12 for all four angles, where the 90-degree drop
 passes too (the thesis's is pinned).
@@ -20,7 +23,8 @@ CASE = ROOT / "cases" / "validation" / "pinning.py"
 
 def test_drop_passes_a_shallow_edge(tmp_path, pc_reuse):
     s = run_case(CASE, MPI.COMM_SELF, out=str(tmp_path),
-                 sets={"psi": 22.5, "resolution": 6.0, "end_time": 0.09, "samples": 15})
+                 sets={"psi": 22.5, "resolution": 6.0, "settle": 0.03, "end_time": 0.07,
+                       "samples": 14})
     assert s["status"] == "completed" and s["terms"]["flow"]["retries"] == 0
     m = s["metrics"]
     assert s["errors"]["outcome"] == 0.0 and m["passed"] == 1
@@ -28,6 +32,6 @@ def test_drop_passes_a_shallow_edge(tmp_path, pc_reuse):
     assert m["centre_beyond_edge_over_r0"] > 0.5
     assert m["liquid_beyond_edge_share"] > 0.5
     # kinetic energy below the work the body force can have done: |f_g| = 10.6 m/s^2 on
-    # m = 2.1e-6 kg over the centre's path, under 3 r0 by 90 ms (2.2 r0 measured), 6.7e-8 J;
-    # measured 1.2e-8 J
+    # m = 2.1e-6 kg over the centre's path, under 3 r0 in 40 ms (2.2 r0 measured), 6.7e-8 J;
+    # measured 1.3e-8 J
     assert m["kinetic_max_J"] < 6.7e-8

@@ -47,9 +47,10 @@ def test_non_wetting_120(tmp_path, pc_reuse):
 
 def test_printed_sign_does_not_wet(tmp_path, pc_reuse):
     """Eq. 6.37 as printed (- n^sf cos Theta) asks for the supplement: the 60-degree drop does
-    not spread (measured 72.5 degrees at 50 ms against 53.5 with the corrected sign; the
-    bound lies between them)."""
-    m = _angle(tmp_path, 60.0, printed_sign=True)
+    not spread.  Measured at 25 ms: 79.6 degrees against 49.8 with the corrected sign (the
+    corrected drop crosses 60 at about 15 ms); at 50 ms 72.5 against 53.5.  The bound lies
+    between them.  20 s, half the 50 ms run."""
+    m = _angle(tmp_path, 60.0, printed_sign=True, end_time=0.025)
     assert m["theta_deg"] > 64.0
 
 
