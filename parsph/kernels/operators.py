@@ -132,10 +132,14 @@ def _concentration_gradient(x, vol, species, mode, liquid_only, indptr, indices,
         out[i, 2] = g2
 
 
-@njit
 def concentration_gradient(x, vol, species, mode, liquid_only, indptr, indices, h, dim, out):
     """grad C_a = sum_b V_b grad_a W_ab over the neighbours ``mode`` selects into ``out``
-    (owned rows); with ``liquid_only`` only liquid rows are computed (the others are zero)."""
+    (owned rows); with ``liquid_only`` only liquid rows are computed (the others are zero).
+
+    A Python wrapper, as :func:`shifting_gradient`: a cached non-parallel njit function that
+    calls a parallel one segfaults when it is loaded from numba's cache in a process whose
+    threading layer no other parallel kernel has started yet (numba issue 8578; the first
+    kernel of a script that computes normals, tests/unit/test_operators.py)."""
     _concentration_gradient(x, vol, species, mode, liquid_only, indptr, indices, h, dim, 1.0,
                             0.0, out)
 
@@ -196,7 +200,6 @@ def smooth_normals(x, vol, species, nraw, mode, eps, indptr, indices, h, dim, nh
             nhat[i, 2] = g2 / m
 
 
-@njit
 def shifting_gradient(x, vol, species, mode, indptr, indices, h, dim, dx, R, out):
     """sum_b V_b (1 + R (W_ab / W(dx))^4) grad_a W_ab over the neighbours ``mode`` selects,
     for liquid rows (others zero): Lind et al.'s (2012) concentration gradient with the

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from parsph.kernels import SUPPORT, build_neighbours, operators
+from tests.helpers import ROOT
 
 DX = 0.1
 NO_L = np.zeros((0, 3, 3))  # ask gradient() for the uncorrected form
@@ -363,3 +364,34 @@ def _face_ratio_error(hdx):
     lap = operators.laplacian_arith(x, vol, one, one, phi, ip, ind, h)
     S = operators.shepard(x, vol, ip, ind, h, 3)
     return abs(lap[i] / S[i] / 6.0 - 1.0)
+
+
+NORMALS_FIRST = """
+import numpy as np
+from parsph.kernels import NeighbourList
+from parsph.kernels.operators import NEIGHBOURS_SOLID, raw_normals
+k = np.arange(-4, 4) + 0.5
+X, Y, Z = np.meshgrid(k, k, -(np.arange(5) + 0.5), indexing="ij")
+x = np.ascontiguousarray(np.c_[X.ravel(), Y.ravel(), Z.ravel()])
+sp = np.full(len(x), 2, np.int8)
+nb = NeighbourList(x, len(x), 2.4)
+out = np.zeros((len(x), 3))
+raw_normals(x, np.ones(len(x)), sp, NEIGHBOURS_SOLID, False, nb.indptr, nb.indices, 1.2, 3, out)
+top = np.argmin(np.abs(x - (0.5, 0.5, -0.5)).sum(axis=1))
+print(out[top][2] > 0 and abs(out[top][0]) < 1e-12)
+"""
+
+
+def test_normals_as_the_first_kernel_of_a_process_from_the_cache():
+    """A script whose first parallel kernel is the solid normals (6.33) ran it through a cached
+    non-parallel njit wrapper around the parallel loop, and that segfaulted whenever it was
+    loaded from numba's on-disk cache (numba issue 8578: the threading layer is not started).
+    Two fresh processes: the first may compile and store the kernels, the second loads them;
+    both must finish and give the top layer of a wall slab an upward normal."""
+    import subprocess
+    import sys
+    for _ in range(2):
+        r = subprocess.run([sys.executable, "-c", NORMALS_FIRST], capture_output=True, text=True,
+                           timeout=300, cwd=str(ROOT))
+        assert r.returncode == 0, r.stderr[-2000:]
+        assert r.stdout.strip() == "True", r.stdout
