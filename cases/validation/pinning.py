@@ -13,7 +13,11 @@ Reference: Gibbs' criterion: the contact line passes the edge only once its angl
 Theta_inf + psi; the thesis found the drop passing for psi = 22.5, 45 and 67.5 degrees and
 pinned at 90 degrees (Theta_inf + psi = 165 degrees is not reached), Fig. 6.21-6.22.
 Reports: the distance of the liquid's most advanced particle beyond the edge and of its centre
-of mass (over r0), the share of the liquid more than h down the second plane from the edge
+of mass (over r0), the opening of the liquid wedge at the edge (``edge_angle_deg``, see
+:func:`edge_angle`, 0 while no liquid is within 4 dx of the edge; its largest value before any
+liquid is beyond the edge, ``edge_angle_before_passage_deg``, against ``gibbs_angle_deg`` =
+Theta_inf + psi; past that the liquid may overhang the edge and still be held,
+docs/validation.md), the share of the liquid more than h down the second plane from the edge
 (``liquid_beyond_edge_share``), whether the centre of mass passed the edge (``passed``; a
 pinned drop may bulge beyond the edge), the kinetic energy
 against time (monitor) and its value at the end, ejected particles.  ``errors``: 0 when the
@@ -43,6 +47,24 @@ def cap(r0, theta):
     r = (2 * r0 ** 3 / (2 - 3 * c + c ** 3)) ** (1.0 / 3.0)
     H = r * (1 - c)
     return r, H, math.sqrt(2 * r * H - H * H)
+
+
+def edge_angle(x, xe, dx, inner=1.0, outer=4.0):
+    """The opening of the liquid wedge at the edge [degrees]: the largest angle, about the edge
+    in the x-z plane, of the liquid particles in the slab |y| < dx within ``inner``-``outer``
+    dx of the edge, measured from the first plane (0: along it, under the drop; 90: straight
+    up; 180: level beyond the edge; 180 + psi: along the second plane's face), or -inf
+    when none is there.  A contact line held at the edge has Theta_inf <= angle <=
+    Theta_inf + psi (Gibbs); liquid that sank a little below the first plane's level behind the
+    edge counts as on it (angles above 300 are taken as negative)."""
+    X = (x[:, 0] - xe) / dx
+    Z = x[:, 2] / dx
+    r = np.hypot(X, Z)
+    near = (np.abs(x[:, 1]) < dx) & (r > inner) & (r < outer)
+    if not near.any():
+        return -np.inf
+    ang = np.degrees(np.arctan2(Z[near], -X[near])) % 360.0
+    return float(np.where(ang > 300.0, ang - 360.0, ang).max())
 
 
 def build(p):
@@ -101,9 +123,11 @@ def build(p):
         # down the second plane from the edge, beyond the kernel's reach h of it
         down = (x[:, 0] - xe) * e2[0] + x[:, 2] * e2[1]
         beyond = run.sum(int(np.sum(down > hdx * dx))) / max(run.count("liquid"), 1)
+        wedge = run.max(edge_angle(x, xe, dx))
         return {"centre_beyond_edge_over_r0": (c[0] - xe) / p.r0,
                 "front_beyond_edge_over_r0": (front + 0.5 * dx - xe) / p.r0,
                 "liquid_beyond_edge_share": beyond,
+                "edge_angle_deg": wedge if np.isfinite(wedge) else 0.0,
                 "kinetic_J": analysis.kinetic_energy(run, p.rho, dx)}
 
     def report(run):
@@ -111,7 +135,17 @@ def build(p):
         m = monitor(run)
         passed = m["centre_beyond_edge_over_r0"] > 0
         c = analysis.centroid(run)
+        # the wedge's largest opening while no liquid was yet beyond h down the second plane
+        # (all samples when none got there): Gibbs' barrier is Theta_inf + psi
+        before = []
+        for r in rows:
+            if r["liquid_beyond_edge_share"] > 0:
+                break
+            before.append(r.get("edge_angle_deg", 0.0))       # rows of older runs: 0
         metrics = dict(m, passed=int(passed),
+                       edge_angle_before_passage_deg=max(before, default=0.0),
+                       edge_angle_max_deg=max(r.get("edge_angle_deg", 0.0) for r in rows),
+                       gibbs_angle_deg=p.contact_angle + p.psi,
                        kinetic_max_J=max(r["kinetic_J"] for r in rows),
                        ejected=analysis.out_of(run, c, 3 * p.r0),
                        liquid_particles=run.count("liquid"),

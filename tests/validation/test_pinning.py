@@ -3,15 +3,15 @@ resolution: a drop pushed towards an edge where the substrate bends down by psi 
 passes it, as the thesis's does (Gibbs: the contact line passes once its angle reaches
 Theta_inf + psi = 97.5 degrees).
 
-r0/dx = 6 (456 liquid particles), the body force switched on at 30 ms (the case's default of 50 ms
-is the thesis's; this drop's centre moves by 0.03 r0 in its first 30 ms) and the run
-to 70 ms, 103 s on one rank with another run on the second core (147 s for the 50 + 40 ms run
-it replaces).  Measured: the centre of mass crosses the edge at 57 ms and is 0.99 r0 beyond it
-at 70 ms, 75 % of the liquid more than h down the second plane (0.99 r0 and 76 % 40 ms after
-the switch with the 50 ms settle too).  At this resolution the drop's front reaches the edge while it settles
-(the wetting model spreads the coarse drop beyond its 75-degree cap), so only the outcome is
-checked; docs/validation.md has r0/dx = 8 and 12 for all four angles, where the 90-degree drop
-passes too (the thesis's is pinned).
+r0/dx = 6 (456 liquid particles), the body force switched on at 30 ms (the case's default of
+50 ms is the thesis's; this drop's centre moves by 0.03 r0 in its first 30 ms) and the run to
+70 ms: 103 s on one rank with another run on the second core, against 147 s for the 50 + 40 ms
+run it replaces.  Measured: the centre of mass crosses the edge at 57 ms and is 0.99 r0 beyond
+it at 70 ms, with 75 % of the liquid more than h down the second plane (0.99 r0 and 76 %,
+40 ms after the switch, with the 50 ms settle too).  At this resolution the drop's front
+reaches the edge while it settles (the wetting model spreads the coarse drop beyond its
+75-degree cap), so only the outcome is checked.  docs/validation.md has r0/dx = 8 and 12 for
+all four angles, where the 90-degree drop passes too (the thesis's is pinned).
 """
 from mpi4py import MPI
 
@@ -35,3 +35,10 @@ def test_drop_passes_a_shallow_edge(tmp_path, pc_reuse):
     # m = 2.1e-6 kg over the centre's path, under 3 r0 in 40 ms (2.2 r0 measured), 6.7e-8 J;
     # measured 1.3e-8 J
     assert m["kinetic_max_J"] < 6.7e-8
+    # the wedge at the edge (the case's edge_angle, read to within 15 degrees on a lattice):
+    # Gibbs lets the line pass at Theta_inf + psi = 97.5, and the liquid that passed lies along
+    # the second plane's face, at 180 + psi = 202.5.  Measured 145.1 before the first liquid
+    # was h down the plane, 204.4 at most.
+    assert m["gibbs_angle_deg"] == 97.5
+    assert m["edge_angle_before_passage_deg"] > 97.5 - 15.0, m
+    assert 202.5 - 15.0 < m["edge_angle_max_deg"] < 202.5 + 10.0, m
