@@ -6,9 +6,9 @@ output_every=0.002`` or so, the case writes ten snapshots otherwise) the script 
 every snapshot, the case's own measures: the opening of the liquid wedge at the edge
 (``edge_angle``: Gibbs' criterion lets the contact line pass at Theta_inf + psi), the share of
 the liquid more than h down the second plane and the centre of mass beyond the edge.  Runs
-with the same psi, resolution, body acceleration and gap (a run and its continuations with
-``--restart``) form one series.  The liquid is told from the walls by moving (wall particles
-never move).
+with the same psi, resolution, body acceleration, gap and substrate width (a run and its
+continuations with ``--restart``) form one series.  The liquid is told from the walls by
+moving (wall particles never move).
 
     python benchmarks/pinning_edge.py RUN_DIRS... --out docs/figures --name pinning_edge.png
 """
@@ -35,13 +35,14 @@ PIN = load_module(os.path.join(ROOT, "cases", "validation", "pinning.py"))
 
 def series_key(s):
     p = s["parameters"]
-    return (p["psi"], p["resolution"], p["accel"], p["gap"])
+    return (p["psi"], p["resolution"], p["accel"], p["gap"], p.get("side"))
 
 
 def label(key):
-    psi, res, accel, gap = key
+    psi, res, accel, gap, side = key
     return (f"psi = {psi:g}, r0/dx = {res:g}, a = {accel:g} m/s^2"
-            + (f", gap {1e3 * gap:g} mm" if gap != PIN.PARAMETERS["gap"] else ""))
+            + (f", gap {1e3 * gap:g} mm" if gap != PIN.PARAMETERS["gap"] else "")
+            + (f", side {1e3 * side:g} mm" if side is not None else ""))
 
 
 def measure(run_dir):
@@ -74,6 +75,10 @@ def ms(t):
     return "-" if t is None else f"{1e3 * t:.0f}"
 
 
+def order(key):
+    return tuple(-1.0 if v is None else v for v in key)     # side None: the case's default
+
+
 def deg(a):
     return f"{a:.0f}" if np.isfinite(a) else "-"        # -inf: no liquid near the edge
 
@@ -95,12 +100,13 @@ def main(argv=None):
             last = s if s["sim_time"] > old[0]["sim_time"] else old[0]
             merged = {r[0]: r for r in old[1] + rows}
             series[k] = (last, [merged[t] for t in sorted(merged)])
-    print("| psi | r0/dx | a [m/s^2] | gap [mm] | particles (liquid) | t_end [ms] | wall [s] "
-          "| steal | Theta_inf + psi | angle reaches it [ms] | liquid beyond h from [ms] "
+    print("| psi | r0/dx | a [m/s^2] | gap [mm] | side [mm] | particles (liquid) | t_end [ms] "
+          "| wall [s] | steal | Theta_inf + psi | angle reaches it [ms] "
+          "| liquid beyond h from [ms] "
           "| largest angle before [deg] | centre beyond / r0 at the end "
           "| share beyond at the end |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
-    for k in sorted(series):
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for k in sorted(series, key=order):
         s, rows = series[k]
         p, m = s["parameters"], s["metrics"]
         gibbs = p["contact_angle"] + p["psi"]
@@ -108,13 +114,15 @@ def main(argv=None):
         t_pass = first(rows, lambda r: r[2] > 0)
         before = [r[1] for r in rows if t_pass is None or r[0] < t_pass]
         steal = s.get("steal_percent")
+        side = "-" if p.get("side") is None else f"{1e3 * p['side']:g}"
         print(f"| {p['psi']:g} | {p['resolution']:g} | {p['accel']:g} | {1e3 * p['gap']:g} | "
+              f"{side} | "
               f"{s['particles']:,} ({m['liquid_particles']:,.0f}) | {1e3 * s['sim_time']:g} | "
               f"{s['wall_time_s']:.0f} | {'-' if steal is None else f'{steal:.2f} %'} | "
               f"{gibbs:g} | {ms(t_open)} | {ms(t_pass)} | {deg(max(before))} | "
               f"{rows[-1][3]:+.2f} | {100 * rows[-1][2]:.1f} % |")
     fig, ax = plt.subplots(1, 3, figsize=(16, 4.4))
-    for k in sorted(series):
+    for k in sorted(series, key=order):
         s, rows = series[k]
         t = 1e3 * np.array([r[0] for r in rows])
         ang = np.array([r[1] for r in rows])

@@ -8,7 +8,9 @@ then the body acceleration f_g = (7.5, 0, -7.5) m/s^2 pushes it towards the edge
 Fig. 6.20).  eta = 5 mPa s, rho = 1000 kg/m^3, sigma = 0.01 N/m, h = 2.5 dx, epsilon_n =
 0.1/h; dx = r0 / ``resolution`` (thesis: 20).  The edge sits ``gap`` (0.1 mm, the travel of the
 first 5 ms of acceleration: the thesis's drops reach the edge at about 55 ms) ahead of the
-drop's equilibrium contact line.
+drop's equilibrium contact line.  The substrate is ``side`` wide on either side of the axis
+(None: r0 + r_max, which leaves the settled r0/dx = 8-12 drop's sides about 3 dx from the
+substrate's own side edges, within the solid normals' reach; docs/validation.md).
 Reference: Gibbs' criterion: the contact line passes the edge only once its angle reaches
 Theta_inf + psi; the thesis found the drop passing for psi = 22.5, 45 and 67.5 degrees and
 pinned at 90 degrees (Theta_inf + psi = 165 degrees is not reached), Fig. 6.21-6.22.
@@ -35,6 +37,7 @@ PARAMETERS = dict(
     psi=90.0, resolution=8.0, r0=1e-3, contact_angle=75.0, contact_angle_solid=80.0,
     sigma=0.01, rho=1000.0, eta=5e-3, h_over_dx=2.5, normal_threshold=0.1,
     accel=7.5, settle=0.05, end_time=0.1, gap=1e-4, run_out=3.0, cfl=0.25, samples=50,
+    side=None,
 )
 
 STUDY = {"psi": [22.5, 45.0, 67.5, 90.0]}
@@ -76,8 +79,9 @@ def build(p):
     psi = math.radians(p.psi)
     e2 = np.array([math.cos(psi), -math.sin(psi)])      # down the second plane
     run = p.run_out * p.r0                              # length of the second plane
-    lo = np.array([-p.r0 - 2 * t, -p.r0 - 2 * t, -t - run * math.sin(psi) - t])
-    hi = np.array([xe + run * math.cos(psi) + 2 * t, p.r0 + 2 * t, 2.2 * p.r0])
+    side = p.r0 + t if p.side is None else p.side      # the substrate's half-width in y
+    lo = np.array([-p.r0 - 2 * t, -side - t, -t - run * math.sin(psi) - t])
+    hi = np.array([xe + run * math.cos(psi) + 2 * t, side + t, 2.2 * p.r0])
     n_lo = np.floor(lo / dx)
     n_hi = np.ceil(hi / dx)
 
@@ -111,7 +115,7 @@ def build(p):
 
     def substrate(x):
         d = depth(x)
-        return (d >= 0) & (d <= t) & (np.abs(x[:, 1]) <= p.r0 + t)
+        return (d >= 0) & (d <= t) & (np.abs(x[:, 1]) <= side)
 
     scene.add("drop", Mask(drop, (-p.r0,) * 3, (p.r0,) * 3), species="liquid", material=liquid)
     scene.add("substrate", Mask(substrate, lo, hi), species="wall", material=wall)
