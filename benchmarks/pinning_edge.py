@@ -15,7 +15,6 @@ moving (wall particles never move).
 import argparse
 import glob
 import json
-import math
 import os
 import sys
 
@@ -51,8 +50,6 @@ def measure(run_dir):
     p = s["parameters"]
     dx = p["r0"] / p["resolution"]
     xe = s["metrics"]["edge_x_over_r0"] * p["r0"]
-    psi = math.radians(p["psi"])
-    e2 = np.array([math.cos(psi), -math.sin(psi)])
     files = sorted(glob.glob(os.path.join(run_dir, "particles_*.h5")))
     with h5py.File(files[0]) as f0, h5py.File(files[-1]) as f1:
         liquid = np.any(f0["x"][:] != f1["x"][:], axis=1)
@@ -61,7 +58,7 @@ def measure(run_dir):
         with h5py.File(fn) as f:
             x = f["x"][:][liquid]
             t = float(f.attrs["time"])
-        down = (x[:, 0] - xe) * e2[0] + x[:, 2] * e2[1]
+        down = PIN.down_second_plane(x, xe, p["psi"])
         rows.append((t, PIN.edge_angle(x, xe, dx), float(np.mean(down > p["h_over_dx"] * dx)),
                      (x[:, 0].mean() - xe) / p["r0"]))
     return s, rows
@@ -112,14 +109,14 @@ def main(argv=None):
         gibbs = p["contact_angle"] + p["psi"]
         t_open = first(rows, lambda r: r[1] >= gibbs)
         t_pass = first(rows, lambda r: r[2] > 0)
-        before = [r[1] for r in rows if t_pass is None or r[0] < t_pass]
+        before = PIN.largest_before_passage([r[1] for r in rows], [r[2] for r in rows])
         steal = s.get("steal_percent")
         side = "-" if p.get("side") is None else f"{1e3 * p['side']:g}"
         print(f"| {p['psi']:g} | {p['resolution']:g} | {p['accel']:g} | {1e3 * p['gap']:g} | "
               f"{side} | "
               f"{s['particles']:,} ({m['liquid_particles']:,.0f}) | {1e3 * s['sim_time']:g} | "
               f"{s['wall_time_s']:.0f} | {'-' if steal is None else f'{steal:.2f} %'} | "
-              f"{gibbs:g} | {ms(t_open)} | {ms(t_pass)} | {deg(max(before))} | "
+              f"{gibbs:g} | {ms(t_open)} | {ms(t_pass)} | {deg(before)} | "
               f"{rows[-1][3]:+.2f} | {100 * rows[-1][2]:.1f} % |")
     fig, ax = plt.subplots(1, 3, figsize=(16, 4.4))
     for k in sorted(series, key=order):

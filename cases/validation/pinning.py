@@ -70,6 +70,25 @@ def edge_angle(x, xe, dx, inner=1.0, outer=4.0):
     return float(np.where(ang > 300.0, ang - 360.0, ang).max())
 
 
+def down_second_plane(x, xe, psi):
+    """How far the points ``x`` lie down the second plane from the edge at x = ``xe``, along
+    it (``psi`` degrees below the first plane); negative behind the edge."""
+    a = math.radians(psi)
+    return (x[:, 0] - xe) * math.cos(a) - x[:, 2] * math.sin(a)
+
+
+def largest_before_passage(angles, shares):
+    """The largest of ``angles`` (edge_angle samples) before the first sample whose share of
+    liquid beyond the edge (``shares``) is above zero; over all samples when none is, 0 when
+    the first already is."""
+    before = []
+    for angle, share in zip(angles, shares):
+        if share > 0:
+            break
+        before.append(angle)
+    return max(before, default=0.0)
+
+
 def build(p):
     dx = p.r0 / p.resolution
     hdx = p.h_over_dx
@@ -125,7 +144,7 @@ def build(p):
         x = run.x("liquid")
         front = run.max(float(x[:, 0].max()) if len(x) else -np.inf)
         # down the second plane from the edge, beyond the kernel's reach h of it
-        down = (x[:, 0] - xe) * e2[0] + x[:, 2] * e2[1]
+        down = down_second_plane(x, xe, p.psi)
         beyond = run.sum(int(np.sum(down > hdx * dx))) / max(run.count("liquid"), 1)
         wedge = run.max(edge_angle(x, xe, dx))
         return {"centre_beyond_edge_over_r0": (c[0] - xe) / p.r0,
@@ -139,16 +158,13 @@ def build(p):
         m = monitor(run)
         passed = m["centre_beyond_edge_over_r0"] > 0
         c = analysis.centroid(run)
-        # the wedge's largest opening while no liquid was yet beyond h down the second plane
-        # (all samples when none got there): Gibbs' barrier is Theta_inf + psi
-        before = []
-        for r in rows:
-            if r["liquid_beyond_edge_share"] > 0:
-                break
-            before.append(r.get("edge_angle_deg", 0.0))       # rows of older runs: 0
+        # the wedge's largest opening while no liquid was yet beyond h down the second plane:
+        # Gibbs' barrier is Theta_inf + psi (rows of runs older than the measure: 0)
+        angles = [r.get("edge_angle_deg", 0.0) for r in rows]
         metrics = dict(m, passed=int(passed),
-                       edge_angle_before_passage_deg=max(before, default=0.0),
-                       edge_angle_max_deg=max(r.get("edge_angle_deg", 0.0) for r in rows),
+                       edge_angle_before_passage_deg=largest_before_passage(
+                           angles, [r["liquid_beyond_edge_share"] for r in rows]),
+                       edge_angle_max_deg=max(angles),
                        gibbs_angle_deg=p.contact_angle + p.psi,
                        kinetic_max_J=max(r["kinetic_J"] for r in rows),
                        ejected=analysis.out_of(run, c, 3 * p.r0),
