@@ -6,9 +6,9 @@ output_every=0.002`` or so, the case writes ten snapshots otherwise) the script 
 every snapshot, the case's own measures: the opening of the liquid wedge at the edge
 (``edge_angle``: Gibbs' criterion lets the contact line pass at Theta_inf + psi), the share of
 the liquid more than h down the second plane and the centre of mass beyond the edge.  Runs
-with the same psi, resolution, body acceleration, gap and substrate width (a run and its
-continuations with ``--restart``) form one series.  The liquid is told from the walls by
-moving (wall particles never move).
+with the same psi, resolution, body acceleration, gap and substrate (``side``, ``behind``)
+form one series (a run and its continuations with ``--restart``).  The liquid is told from
+the walls by moving (wall particles never move).
 
     python benchmarks/pinning_edge.py RUN_DIRS... --out docs/figures --name pinning_edge.png
 """
@@ -34,14 +34,15 @@ PIN = load_module(os.path.join(ROOT, "cases", "validation", "pinning.py"))
 
 def series_key(s):
     p = s["parameters"]
-    return (p["psi"], p["resolution"], p["accel"], p["gap"], p.get("side"))
+    return (p["psi"], p["resolution"], p["accel"], p["gap"], p.get("side"), p.get("behind"))
 
 
 def label(key):
-    psi, res, accel, gap, side = key
+    psi, res, accel, gap, side, behind = key
     return (f"psi = {psi:g}, r0/dx = {res:g}, a = {accel:g} m/s^2"
             + (f", gap {1e3 * gap:g} mm" if gap != PIN.PARAMETERS["gap"] else "")
-            + (f", side {1e3 * side:g} mm" if side is not None else ""))
+            + (f", side {1e3 * side:g} mm" if side is not None else "")
+            + (f", behind {1e3 * behind:g} mm" if behind is not None else ""))
 
 
 def measure(run_dir):
@@ -73,7 +74,7 @@ def ms(t):
 
 
 def order(key):
-    return tuple(-1.0 if v is None else v for v in key)     # side None: the case's default
+    return tuple(-1.0 if v is None else v for v in key)     # None: the case's default
 
 
 def deg(a):
@@ -97,8 +98,8 @@ def main(argv=None):
             last = s if s["sim_time"] > old[0]["sim_time"] else old[0]
             merged = {r[0]: r for r in old[1] + rows}
             series[k] = (last, [merged[t] for t in sorted(merged)])
-    print("| psi | r0/dx | a [m/s^2] | gap [mm] | side [mm] | particles (liquid) | t_end [ms] "
-          "| wall [s] | steal | Theta_inf + psi | angle reaches it [ms] "
+    print("| psi | r0/dx | a [m/s^2] | gap [mm] | side / behind [mm] | particles (liquid) "
+          "| t_end [ms] | wall [s] | steal | Theta_inf + psi | angle reaches it [ms] "
           "| liquid beyond h from [ms] "
           "| largest angle before [deg] | centre beyond / r0 at the end "
           "| share beyond at the end |")
@@ -111,7 +112,8 @@ def main(argv=None):
         t_pass = first(rows, lambda r: r[2] > 0)
         before = PIN.largest_before_passage([r[1] for r in rows], [r[2] for r in rows])
         steal = s.get("steal_percent")
-        side = "-" if p.get("side") is None else f"{1e3 * p['side']:g}"
+        side = " / ".join("-" if p.get(q) is None else f"{1e3 * p[q]:g}"
+                          for q in ("side", "behind"))
         print(f"| {p['psi']:g} | {p['resolution']:g} | {p['accel']:g} | {1e3 * p['gap']:g} | "
               f"{side} | "
               f"{s['particles']:,} ({m['liquid_particles']:,.0f}) | {1e3 * s['sim_time']:g} | "
@@ -119,13 +121,15 @@ def main(argv=None):
               f"{gibbs:g} | {ms(t_open)} | {ms(t_pass)} | {deg(before)} | "
               f"{rows[-1][3]:+.2f} | {100 * rows[-1][2]:.1f} % |")
     fig, ax = plt.subplots(1, 3, figsize=(16, 4.4))
-    for k in sorted(series, key=order):
+    styles = {8.0: "-", 12.0: "--", 16.0: "-.", 20.0: ":"}      # by resolution
+    for i, k in enumerate(sorted(series, key=order)):
         s, rows = series[k]
         t = 1e3 * np.array([r[0] for r in rows])
         ang = np.array([r[1] for r in rows])
-        line = ax[0].plot(t, np.where(np.isfinite(ang), ang, np.nan), "-", label=label(k))
-        ax[1].plot(t, [r[3] for r in rows], "-", color=line[0].get_color(), label=label(k))
-        ax[2].plot(t, [100 * r[2] for r in rows], "-", color=line[0].get_color(), label=label(k))
+        kw = dict(color=plt.cm.tab20(i % 20), ls=styles.get(float(k[1]), "-"), label=label(k))
+        ax[0].plot(t, np.where(np.isfinite(ang), ang, np.nan), **kw)
+        ax[1].plot(t, [r[3] for r in rows], **kw)
+        ax[2].plot(t, [100 * r[2] for r in rows], **kw)
     for gibbs in sorted({s["parameters"]["contact_angle"] + s["parameters"]["psi"]
                          for s, _ in series.values()}):
         ax[0].axhline(gibbs, color="k", ls=":", lw=1)

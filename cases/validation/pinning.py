@@ -10,7 +10,8 @@ Fig. 6.20).  eta = 5 mPa s, rho = 1000 kg/m^3, sigma = 0.01 N/m, h = 2.5 dx, eps
 first 5 ms of acceleration: the thesis's drops reach the edge at about 55 ms) ahead of the
 drop's equilibrium contact line.  The substrate is ``side`` wide on either side of the axis
 (None: r0 + r_max, which leaves the settled r0/dx = 8-12 drop's sides about 3 dx from the
-substrate's own side edges, within the solid normals' reach; docs/validation.md).
+substrate's own side edges, within the solid normals' reach; docs/validation.md) and reaches
+``behind`` behind it (None: r0 + 2 r_max).
 Reference: Gibbs' criterion: the contact line passes the edge only once its angle reaches
 Theta_inf + psi; the thesis found the drop passing for psi = 22.5, 45 and 67.5 degrees and
 pinned at 90 degrees (Theta_inf + psi = 165 degrees is not reached), Fig. 6.21-6.22.
@@ -37,7 +38,7 @@ PARAMETERS = dict(
     psi=90.0, resolution=8.0, r0=1e-3, contact_angle=75.0, contact_angle_solid=80.0,
     sigma=0.01, rho=1000.0, eta=5e-3, h_over_dx=2.5, normal_threshold=0.1,
     accel=7.5, settle=0.05, end_time=0.1, gap=1e-4, run_out=3.0, cfl=0.25, samples=50,
-    side=None,
+    side=None, behind=None,
 )
 
 STUDY = {"psi": [22.5, 45.0, 67.5, 90.0]}
@@ -99,7 +100,8 @@ def build(p):
     e2 = np.array([math.cos(psi), -math.sin(psi)])      # down the second plane
     run = p.run_out * p.r0                              # length of the second plane
     side = p.r0 + t if p.side is None else p.side      # the substrate's half-width in y
-    lo = np.array([-p.r0 - 2 * t, -side - t, -t - run * math.sin(psi) - t])
+    back = p.r0 + 2 * t if p.behind is None else p.behind
+    lo = np.array([-back, -side - t, -t - run * math.sin(psi) - t])
     hi = np.array([xe + run * math.cos(psi) + 2 * t, side + t, 2.2 * p.r0])
     n_lo = np.floor(lo / dx)
     n_hi = np.ceil(hi / dx)
