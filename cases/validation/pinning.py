@@ -97,7 +97,6 @@ def build(p):
     _, H, B = cap(p.r0, p.contact_angle)
     xe = max(B, p.r0) + p.gap                           # the edge, from the drop's axis
     psi = math.radians(p.psi)
-    e2 = np.array([math.cos(psi), -math.sin(psi)])      # down the second plane
     run = p.run_out * p.r0                              # length of the second plane
     side = p.r0 + t if p.side is None else p.side      # the substrate's half-width in y
     back = p.r0 + 2 * t if p.behind is None else p.behind
@@ -110,7 +109,7 @@ def build(p):
         """Distance below the substrate's surface (negative above it) in the x-z plane."""
         X, Z = x[:, 0] - xe, x[:, 2]
         d1 = np.where(X <= 0, np.abs(Z), np.hypot(X, Z))            # to the first plane
-        u = X * e2[0] + Z * e2[1]
+        u = down_second_plane(x, xe, p.psi)
         n2 = np.array([math.sin(psi), math.cos(psi)])               # out of the second plane
         d2 = np.where(u >= 0, np.abs(X * n2[0] + Z * n2[1]), np.hypot(X, Z))
         below = np.where(X <= 0, Z <= 0, (X * n2[0] + Z * n2[1]) <= 0)
