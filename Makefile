@@ -7,6 +7,7 @@
 #
 # Overridable from the command line, e.g.  make test MPIRUN=srun
 #                                          make test PYTEST_ARGS='-k heat -x'
+#                                          make test TEST_WORKERS=0
 
 SHELL := /bin/bash
 
@@ -25,6 +26,10 @@ MPIRUN  ?= mpirun $(if $(IS_ROOT),--allow-run-as-root) --oversubscribe
 RUN_ENV := OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 NUMBA_NUM_THREADS=1
 
 PYTEST_ARGS ?=
+
+# The serial suite (one rank per test) runs this many tests at a time
+# (pytest-xdist); 0 runs them one after another in one process.
+TEST_WORKERS ?= 2
 
 DEB_PACKAGES := openmpi-bin libopenmpi-dev petsc-dev python3-petsc4py \
                 python3-mpi4py python3-numba python3-h5py python3-venv \
@@ -99,8 +104,9 @@ demo: setup
 # The two-rank run skips pytest's cache plugin so the ranks don't both write it.
 test: setup
 	@serial=0; mpi=0; \
-	echo "== serial suite: pytest tests"; \
-	env $(RUN_ENV) $(PY) -m pytest -q --timeout=600 $(PYTEST_ARGS) tests || serial=$$?; \
+	echo "== serial suite: pytest -n $(TEST_WORKERS) tests"; \
+	env $(RUN_ENV) $(PY) -m pytest -q --timeout=600 -n $(TEST_WORKERS) --dist worksteal \
+	    $(PYTEST_ARGS) tests || serial=$$?; \
 	echo "== two-rank suite: $(MPIRUN) -n 2 pytest --with-mpi tests/mpi"; \
 	env $(RUN_ENV) $(MPIRUN) -n 2 $(PY) -m pytest -q --with-mpi --timeout=300 \
 	    -p no:cacheprovider $(PYTEST_ARGS) tests/mpi || mpi=$$?; \
