@@ -461,13 +461,18 @@ class IncompressibleFlow(Term):
     can_retry = True
 
     # BoomerAMG as hypre recommends for 3D problems with wide stencils (HMIS coarsening, ext+i
-    # interpolation truncated to 4 entries, one level of aggressive coarsening): at 28k
-    # unknowns (113 per row) a solve takes a third of the time of hypre's defaults for one or
-    # two more iterations (docs/performance.md).  Options apply only to the hypre PC.
+    # interpolation truncated to 4 entries, one level of aggressive coarsening, strength
+    # threshold 0.5), smoothed by Jacobi sweeps instead of hybrid Gauss-Seidel: at 28k
+    # unknowns (113 per row) HMIS/ext+i take a third of the time of hypre's defaults for one
+    # or two more iterations, and the threshold with Jacobi sweeps takes 0.4-0.8 of the
+    # solve time that is left at 80-360 entries per row (h = 1.5 and 2 dx; set-up plus solve
+    # 4-39 % less; docs/performance.md).  Options apply only to the hypre PC.
     PPE_DEFAULTS = {"ksp_type": "bcgs", "pc_type": "hypre", "ksp_rtol": 1e-8, "ksp_max_it": 1000,
                     "pc_hypre_boomeramg_coarsen_type": "HMIS",
                     "pc_hypre_boomeramg_interp_type": "ext+i",
-                    "pc_hypre_boomeramg_P_max": 4, "pc_hypre_boomeramg_agg_nl": 1}
+                    "pc_hypre_boomeramg_P_max": 4, "pc_hypre_boomeramg_agg_nl": 1,
+                    "pc_hypre_boomeramg_strong_threshold": 0.5,
+                    "pc_hypre_boomeramg_relax_type_all": "Jacobi"}
 
     def __init__(self, scene):
         super().__init__(scene)

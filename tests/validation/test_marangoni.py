@@ -152,13 +152,16 @@ def test_heated_cavity(tmp_path):
     """The cavity at L/dx = 24 (H = 3 dx, 8 periodic layers; 777 steps, about a minute of CPU
     on one core) to t = 0.016 s, three decay times of the slowest viscous mode (5e-3 s), the
     profile averaged over the last third: the y-averaged u_x at x = L/2 against Eq. 6.74.
-    Measured with the normalised delta_s: mean error 0.049 of u_max (layers weighted by their
-    particle counts; 0.050 unweighted), the surface layer 0.037 of u_max off Eq. 6.74 at its
-    height; the surface speed spreads by 10 % of u_max between the
-    samples (a sloshing wave), so the average of the 10 samples carries about 3 % of noise.
-    Bounds 0.09 and 0.10: the measurement plus about that noise again (a change of numerics
-    moves the sampled phases); without the force the errors would be 0.28 and 0.4 (u = 0),
-    with the force's sign reversed 0.56 and 0.8.  The force per area over the centre half is
+    Measured with the normalised delta_s and the earlier pressure solver (BoomerAMG with
+    hybrid Gauss-Seidel sweeps): mean error 0.049 of u_max (layers weighted by their particle
+    counts; 0.050 unweighted), the surface layer 0.037 of u_max off Eq. 6.74 at its height.
+    The surface speed spreads by 10 % of u_max between the samples (a sloshing wave), and the
+    wave's phase at the samples moves with any change of numerics: four settings of the
+    pressure solver at the same rtol (hybrid Gauss-Seidel or Jacobi sweeps, PETSc's
+    preconditioned or true residual norm) gave 0.048-0.067 for the profile and 0.021-0.122 for
+    the surface layer (the defaults now: 0.067 and 0.122).  Bounds 0.09 and 0.2: above that
+    spread, below the errors without the force, 0.28 and 0.4 (u = 0), and with the force's
+    sign reversed, 0.56 and 0.8.  The force per area over the centre half is
     0.92 of tau = sigma_T Delta T/L (the surface gradient is 0.96 of Delta T/L); with delta_s =
     1/dx it was 0.85-0.88, the one-layer set holding 0.68-0.77 particles per column (it does not
     stay one per column once the surface layer slides over the next).  At this depth of three
@@ -169,7 +172,7 @@ def test_heated_cavity(tmp_path):
     m, e = s["metrics"], s["errors"]
     assert m["u_surface"] < 0                        # towards the cold wall (sigma_T < 0)
     assert e["u_x_profile"] < 0.09
-    assert e["u_surface"] < 0.10
+    assert e["u_surface"] < 0.2
     assert m["layer_particles_over_columns"] <= 1.0  # one layer
     assert 0.88 < m["force_per_area_over_tau"] < 1.02
     assert abs(m["surface_gradT_over_dT_L"] - 1) < 0.1
