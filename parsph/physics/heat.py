@@ -226,7 +226,12 @@ class HeatConduction(Term):
     writes = ("T", "cp", "k", "species")
     output = ("T", "cp")
     can_retry = True
-    HEAT_DEFAULTS = {"ksp_type": "cg", "pc_type": "hypre", "pc_hypre_type": "boomeramg",
+    # CG with Jacobi: the implicit matrix is I + dt K, diagonally dominant at the steps the
+    # thermal controller takes, and on the heat cube (55k rows) a solve took 19-49 ms for
+    # 9-27 iterations from 1 to 100 explicit CFL steps, against 284-609 ms with BoomerAMG
+    # (hypre's defaults, set up every solve); docs/performance.md.  -heat_pc_type hypre
+    # is the choice for much longer steps or much larger rank counts.
+    HEAT_DEFAULTS = {"ksp_type": "cg", "pc_type": "jacobi",
                      "ksp_rtol": "1e-10", "ksp_max_it": "500"}
 
     def __init__(self, scene):
