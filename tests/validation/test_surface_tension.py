@@ -61,6 +61,25 @@ def test_csf_drop_oscillation_frequency_and_damping(tmp_path):
     assert s["terms"]["flow"]["retries"] == 0
 
 
+def test_young_laplace_drop_oscillation_period(tmp_path):
+    """The YL ellipsoid of Sec. 6.1.2.2 at r0/dx = 8 (2,135 particles, 192 steps, 37 s on one
+    core) against Rayleigh's period (6.19), 0.0314 s: measured 0.0365 s, 16.1 % long (the thesis:
+    14.1 % at r0/dx = 25; ours 3.8 % at 12, docs/validation.md).  Bound 0.2 on the error and the
+    period on the long side.  The period goes as 1/sqrt(sigma): a Laplace pressure twice too
+    large would give 0.0258 s, shorter than Rayleigh's (the second bound), half of it 0.0516 s
+    (64 %, the first), while the coarse drop's known slowness passes.  The damped cosine fits the x semi-axis to 1.1 % of its
+    amplitude (bound 5 %), and its damping, 18.6 1/s, is within 9 % of Eq. 6.60's 20.5 at the
+    case's viscosity (bound 30 %: the period's resolution error is the larger here)."""
+    s = run_case(OSC, MPI.COMM_SELF, out=str(tmp_path),
+                 sets={"method": "young_laplace", "resolution": 8.0})
+    e, m = s["errors"], s["metrics"]
+    assert e["period"] < 0.2, e
+    assert m["period_fit_s"] > m["period_rayleigh_s"], m
+    assert m["fit_rms_over_amplitude"] < 0.05, m
+    assert abs(m["lambda_fit"] - m["lambda_ref"]) < 0.3 * m["lambda_ref"], m
+    assert s["terms"]["flow"]["retries"] == 0
+
+
 def test_viscous_drop_normal_mode_reference():
     """The case's second reference, the linear normal mode of a free viscous drop
     (``viscous_drop_mode``): at small Ohnesorge number it is Eq. 6.60 (and for l = 3 Lamb's
