@@ -5,7 +5,8 @@ Write the matrix and right-hand side of a run's first pressure solve (PETSc's ow
     .venv/bin/python -m parsph CASE.py [--set ...] --max-steps 1 --out /tmp/dump \\
         -ppe_ksp_view_mat binary:/tmp/A.bin -ppe_ksp_view_rhs binary:/tmp/b.bin
 
-then time option sets on it, one process, one thread::
+then time option sets on it, one process, one thread (or under ``mpirun -n P``: the matrix is
+read in P row blocks, and the times are rank 0's)::
 
     OMP_NUM_THREADS=1 .venv/bin/python benchmarks/ppe_options.py /tmp/A.bin /tmp/b.bin \\
         [--set NAME "opt=value opt=value" ...] [--repeat 2]
@@ -60,9 +61,11 @@ def main(argv=None):
     b = PETSc.Vec().load(PETSc.Viewer().createBinary(args.rhs, "r"))
     rows = A.getSize()[0]
     per_row = A.getInfo()["nz_used"] / rows
-    print(f"{args.matrix}: {rows:,} rows, {per_row:.0f} entries per row\n")
-    print("| options | set-up [ms] | solve [ms] | sum [ms] | iterations | reason | residual |")
-    print("|---|---:|---:|---:|---:|---:|---:|")
+    say = PETSc.Sys.Print          # rank 0 prints (the script also runs under mpirun)
+    say(f"{args.matrix}: {rows:,} rows, {per_row:.0f} entries per row, "
+        f"{PETSc.COMM_WORLD.getSize()} rank(s)\n")
+    say("| options | set-up [ms] | solve [ms] | sum [ms] | iterations | reason | residual |")
+    say("|---|---:|---:|---:|---:|---:|---:|")
     sets = args.set or list(BUILTIN.items())
     opts = PETSc.Options()
     for i, (name, line) in enumerate(sets):
@@ -88,9 +91,9 @@ def main(argv=None):
         A.mult(x, r)
         r.aypx(-1.0, b)
         solve = min(solves)
-        print(f"| {name} | {1e3 * setup:.0f} | {1e3 * solve:.0f} | {1e3 * (setup + solve):.0f} "
-              f"| {ksp.getIterationNumber()} | {ksp.getConvergedReason()} "
-              f"| {r.norm() / b.norm():.1e} |", flush=True)
+        res = r.norm() / b.norm()
+        say(f"| {name} | {1e3 * setup:.0f} | {1e3 * solve:.0f} | {1e3 * (setup + solve):.0f} "
+            f"| {ksp.getIterationNumber()} | {ksp.getConvergedReason()} | {res:.1e} |")
         for obj in (ksp, x, r):
             obj.destroy()
         for k in o:
