@@ -7,8 +7,10 @@ prebuilt CSR list runs several times faster than one that searches cells on the 
 
 Rows exist only for owned particles (``0 <= a < n_rows``); columns index any local particle,
 owned or ghost.  A particle is not its own neighbour: kernels that need the self term
-(the Shepard sum, Eq. 4.23) add it explicitly.  The order of a row is deterministic (cell
-order, then local order) so that a run repeats bit for bit.  The search is one serial pass
+(the Shepard sum, Eq. 4.23) add it explicitly.  A row lists its neighbours in ascending local
+index (owned, then ghosts), so that a run repeats bit for bit, the pair loops read the
+particle arrays in address order, and a matrix row built from it is already sorted by column
+on one rank (``parsph.solvers.csr.merge_row`` then skips its sort).  The search is one serial pass
 (one thread per MPI rank is how parsph runs) into a buffer that grows by doubling.
 """
 import numpy as np
@@ -55,7 +57,8 @@ def _search(x, n_rows, cell, start, order, nc0, nc1, nc2, reach, r2, capacity):
     Positions are first copied in cell order so that the candidates of a cell run are read
     contiguously; cells have the edge r_max / ``reach``, so the stencil spans ``2 reach + 1``
     cells per axis and few candidates fail the distance test.  Before each row the buffer grows
-    (doubling) unless it has room for the largest candidate count of any stencil; rows are then put back in local order."""
+    (doubling) unless it has room for the largest candidate count of any stencil; the rows are
+    then written out in local order, each in ascending local index (below)."""
     n = x.shape[0]
     xs = np.empty((n, 3))
     for q in range(n):
@@ -111,9 +114,27 @@ def _search(x, n_rows, cell, start, order, nc0, nc1, nc2, reach, r2, capacity):
     indptr = np.zeros(n_rows + 1, np.int64)
     for i in range(n_rows):
         indptr[i + 1] = indptr[i] + counts[i]
+    # Rows in ascending local order.  The relation is symmetric between owned particles (the
+    # distance test is exact under the swap), so row j's owned neighbours are the rows i that
+    # list j: writing i into row j for i = 0, 1, ... fills them in ascending order in one pass.
+    # Ghosts (local indices >= n_rows, after every owned one) follow, sorted among themselves.
     indices = np.empty(indptr[n_rows], np.int32)
+    cur = indptr[:n_rows].copy()
     for i in range(n_rows):
-        indices[indptr[i]:indptr[i + 1]] = buf[first[i]:first[i] + counts[i]]
+        for t in range(first[i], first[i] + counts[i]):
+            j = buf[t]
+            if j < n_rows:
+                indices[cur[j]] = i
+                cur[j] += 1
+    for i in range(n_rows):
+        g0 = cur[i]
+        for t in range(first[i], first[i] + counts[i]):
+            j = buf[t]
+            if j >= n_rows:
+                indices[cur[i]] = j
+                cur[i] += 1
+        if cur[i] - g0 > 1:
+            indices[g0:cur[i]].sort()
     return indptr, indices
 
 

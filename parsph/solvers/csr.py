@@ -15,12 +15,34 @@ from ..jit import njit, prange
 @njit
 def merge_row(cols, vals, start, stop):
     """Sort ``cols[start:stop]`` (and ``vals`` alike) by column and merge duplicate columns;
-    returns the merged row's length."""
-    order = np.argsort(cols[start:stop], kind="mergesort")
-    row_c = cols[start:stop][order]
-    row_v = vals[start:stop][order]
-    cols[start:stop] = row_c
-    vals[start:stop] = row_v
+    returns the merged row's length.
+
+    A row whose entries after the first (the diagonal, which the assembly writes first) are
+    already strictly increasing, as the neighbour list's ascending rows give on one rank, only
+    moves the first entry into place: the same result as the stable sort, at a fraction of its
+    cost (the pinning case's PPE rows, 8,498 rows of 305 entries: the sort was 60 % of the
+    assembly)."""
+    ordered = True
+    for s in range(start + 2, stop):
+        if cols[s] <= cols[s - 1]:
+            ordered = False
+            break
+    if ordered:
+        c = cols[start]
+        v = vals[start]
+        t = start
+        while t + 1 < stop and cols[t + 1] < c:
+            cols[t] = cols[t + 1]
+            vals[t] = vals[t + 1]
+            t += 1
+        cols[t] = c
+        vals[t] = v
+    else:
+        order = np.argsort(cols[start:stop], kind="mergesort")
+        row_c = cols[start:stop][order]
+        row_v = vals[start:stop][order]
+        cols[start:stop] = row_c
+        vals[start:stop] = row_v
     m = start
     for s in range(start + 1, stop):
         if cols[s] == cols[m]:
