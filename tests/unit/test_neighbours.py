@@ -35,10 +35,11 @@ def check_csr(x, n_rows, r_max, indptr, indices):
     assert indptr.shape == (n_rows + 1,)           # rows only for the first n_rows
     assert indptr[0] == 0 and np.all(np.diff(indptr) >= 0)
     assert indices.shape == (indptr[-1],)
-    # no duplicates within a row (a set comparison alone would hide them)
+    # every row strictly ascending (owned, then ghosts; docs/sph.md): so also no duplicates,
+    # which a set comparison alone would hide
     for a in range(n_rows):
         row = indices[indptr[a]:indptr[a + 1]]
-        assert len(np.unique(row)) == len(row)
+        assert np.all(np.diff(row) > 0), (a, row)
     assert as_rows(indptr, indices) == reference_rows(x, n_rows, r_max)
 
 
@@ -144,3 +145,33 @@ def test_cutoffs_relative_to_spacing(r_max):
     n_rows = len(x) - 100
     indptr, indices = build_neighbours(x, n_rows, r_max)
     check_csr(x, n_rows, r_max, indptr, indices)
+
+
+@pytest.mark.parametrize("ordered", [True, False])
+def test_merge_row_on_ordered_and_unordered_rows(ordered):
+    """``merge_row`` (parsph.solvers.csr) gives the stable sort's row, duplicates summed in their
+    order, both on its shortcut (entries after the first already ascending, as the rows built
+    from this neighbour list are on one rank) and on rows that need the sort; a duplicate of
+    the first entry (a particle reached through its own periodic image) is merged too."""
+    from parsph.solvers.csr import merge_row
+    rng = np.random.default_rng(3)
+    d = 500                                       # the first entry (the diagonal's column)
+    rest = np.sort(np.concatenate([rng.choice(np.r_[0:d, d + 1:1000], 40, replace=False), [d]]))
+    if not ordered:
+        rest = rng.permutation(rest)
+    cols = np.concatenate([[d], rest]).astype(np.int64)
+    vals = rng.random(cols.size)
+    order = np.argsort(cols, kind="mergesort")
+    want_c, want_v = [], []
+    for c, v in zip(cols[order], vals[order]):
+        if want_c and want_c[-1] == c:
+            want_v[-1] += v
+        else:
+            want_c.append(int(c))
+            want_v.append(v)
+    c2, v2 = np.concatenate([[-1], cols]), np.concatenate([[0.0], vals])   # the row starts at 1
+    m = merge_row(c2, v2, 1, c2.size)
+    assert m == len(want_c) == cols.size - 1      # the duplicate of d merged
+    assert c2[1:1 + m].tolist() == want_c
+    assert np.array_equal(v2[1:1 + m], np.array(want_v))
+    assert c2[0] == -1                            # nothing outside the row touched
