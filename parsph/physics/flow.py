@@ -70,7 +70,7 @@ from ..kernels.operators import (NEIGHBOURS_ALL, NEIGHBOURS_LIQUID, _inv3, f_ab,
                                  shifting_gradient, smooth_normals)
 from ..kernels.wendland import alpha, dw, separation, w
 from ..scene import SPECIES
-from ..solvers.csr import compact, merge_row
+from ..solvers.csr import RowScratch, compact, merge_row
 from ..solvers.krylov import SolveFailed
 from .base import RetryStep, Term
 
@@ -250,8 +250,11 @@ def predicted(u, species, i, g, dt, hydrostatic):
 
 @njit(parallel=True)
 def ppe_assemble(x, vol, rho, u, p_ext, species, S, Sl, pidx, indptr, indices, h, dim, dt,
-                 thr, beta0, g, hydrostatic, s_ref, relax):
+                 thr, beta0, g, hydrostatic, s_ref, relax, cols, vals):
     """CSR rows of the PPE (global columns), multiplied by -1; returns (ptr, cols, vals, rhs, kind).
+
+    ``cols``, ``vals``: scratch rows of at least ``indptr[-1] + n`` entries
+    (:class:`~parsph.solvers.csr.RowScratch`, kept by the caller between steps).
 
     ``kind``: 0 liquid bulk (4.48), 1 liquid free surface (4.49), 2 wall (4.68), 3 outer wall
     layer (4.49, p_o = 0), 4 other solid (4.48).  Duplicate columns (a particle reached twice
@@ -270,9 +273,9 @@ def ppe_assemble(x, vol, rho, u, p_ext, species, S, Sl, pidx, indptr, indices, h
     compression), a pressure that pushes the liquid back out of the wall."""
     n = indptr.shape[0] - 1
     a = alpha(h, dim)
-    cap = indptr[n] + n
-    cols = np.empty(cap, np.int64)   # row i is built in cols[indptr[i] + i : indptr[i+1] + i+1]
-    vals = np.empty(cap)
+    if cols.shape[0] < indptr[n] + n or vals.shape[0] < indptr[n] + n:
+        raise ValueError("ppe_assemble: scratch rows too short")
+    # row i is built in cols[indptr[i] + i : indptr[i+1] + i+1]
     length = np.zeros(n, np.int64)
     rhs = np.zeros(n)
     kind = np.zeros(n, np.int8)
@@ -476,6 +479,7 @@ class IncompressibleFlow(Term):
 
     def __init__(self, scene):
         super().__init__(scene)
+        self.rows = RowScratch()      # the PPE assembly's scratch rows, kept between steps
         gravity = getattr(scene, "gravity", (0.0, 0.0, 0.0))
         self.gravity_of_t = gravity if callable(gravity) else None
         self.g = np.asarray(gravity(0.0) if callable(gravity) else gravity, float)
@@ -670,7 +674,7 @@ class IncompressibleFlow(Term):
         ptr, cols, vals, rhs, kind = ppe_assemble(
             p["x"], p["vol"], p["rho"], p["u"], p["p_ext"], p["species"], S, Sl, p["pidx"],
             nb.indptr, nb.indices, h, dim, dt, self.thr, self.beta0, self.g, self.hydrostatic_walls,
-            self.s_ref, self.wall_relaxation)
+            self.s_ref, self.wall_relaxation, *self.rows.get(int(nb.indptr[n]) + n))
         # A liquid without any free-surface row, enclosed by walls whose rows (4.68) see only
         # liquid, is a pure Neumann problem: its pressure is fixed only up to a constant.
         # Then the right-hand side is projected onto the range (zero mean over the block), the

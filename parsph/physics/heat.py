@@ -63,7 +63,7 @@ from ..jit import njit, prange
 from ..kernels.operators import diffusion, f_ab, shepard, shepard_interpolate
 from ..kernels.wendland import alpha, dw, separation
 from ..scene import SPECIES
-from ..solvers.csr import compact, merge_row
+from ..solvers.csr import RowScratch, compact, merge_row
 from ..solvers.krylov import SolveFailed
 from .base import RetryStep, Term
 
@@ -131,7 +131,8 @@ def enthalpy(material, T, T_ref, mushy_dT, n_quad=64):
 
 
 @njit(parallel=True)
-def implicit_rows(x, vol, rho, cp, k, T, src, species, hidx, indptr, indices, h, dim, dt):
+def implicit_rows(x, vol, rho, cp, k, T, src, species, hidx, indptr, indices, h, dim, dt,
+                  cols, vals):
     """CSR rows (global columns) of implicit Euler (4.65, with 1/(rho c~_p) restored), each
     multiplied by V_a so the matrix is symmetric:
 
@@ -139,12 +140,12 @@ def implicit_rows(x, vol, rho, cp, k, T, src, species, hidx, indptr, indices, h,
 
     with K_ab = 4 k_a k_b / (k_a + k_b) and src the volumetric source [W/m^3].  Wall particles
     (species 2) are Dirichlet rows T_a = T_a^n, and their columns go to the right-hand side of
-    the other rows.  Returns (ptr, cols, vals, rhs)."""
+    the other rows.  Returns (ptr, cols, vals, rhs).  ``cols``, ``vals``: scratch rows of at
+    least ``indptr[-1] + n`` entries (:class:`~parsph.solvers.csr.RowScratch`)."""
     n = indptr.shape[0] - 1
     a = alpha(h, dim)
-    cap = indptr[n] + n
-    cols = np.empty(cap, np.int64)
-    vals = np.empty(cap)
+    if cols.shape[0] < indptr[n] + n or vals.shape[0] < indptr[n] + n:
+        raise ValueError("implicit_rows: scratch rows too short")
     length = np.zeros(n, np.int64)
     rhs = np.zeros(n)
     for i in prange(n):
@@ -238,8 +239,10 @@ class HeatConduction(Term):
         super().__init__(scene)
         self._rate = None
         self.scheme = getattr(scene, "heat_scheme", "explicit")
+        self.rows = None
         if self.scheme == "implicit":   # global row numbers, only where a matrix is assembled
             self.fields = dict(self.fields, hidx=(np.int64, 1))
+            self.rows = RowScratch()    # the assembly's scratch rows, kept between solves
         self.mushy_dT = getattr(scene, "mushy_dT", 2.0)
         self.dT_control = getattr(scene, "dT_control", None)
         self.latent_smoothing = getattr(scene, "latent_smoothing", "local")
@@ -540,7 +543,7 @@ class HeatConduction(Term):
         ctx.refresh(["hidx", "species"])
         ptr, cols, vals, rhs = implicit_rows(
             p["x"], p["vol"], p["rho"], p["cp"], p["k"], p["T"], src, p["species"], p["hidx"],
-            nb.indptr, nb.indices, ctx.h, ctx.dim, dt)
+            nb.indptr, nb.indices, ctx.h, ctx.dim, dt, *self.rows.get(int(nb.indptr[n]) + n))
         try:
             sol, info = self.solver.solve(n, n_global, ptr, cols, vals, rhs, p.owned("T"))
         except SolveFailed as exc:

@@ -5,11 +5,36 @@ that starts at ``starts[i]`` (room for the diagonal and every neighbour); :func:
 sorts the slice by global column and sums duplicates (a particle reached twice through
 periodic images), and :func:`compact` packs the rows into exact CSR arrays.  The sort is stable,
 so duplicates are summed in neighbour order and a matrix is the same bit for bit from run to
-run.
+run.  The scratch arrays are the caller's (:class:`RowScratch`), kept from one assembly to the
+next: freshly allocated, two arrays of a few tens of MB cost their first touch (page faults)
+every step, which was most of the PPE assembly's time (docs/performance.md).
 """
 import numpy as np
 
 from ..jit import njit, prange
+
+
+class RowScratch:
+    """Scratch rows (int64 columns, float64 values) that an assembly kernel fills, kept between
+    steps and grown by a quarter beyond the largest request, so that their memory is touched
+    once rather than at every assembly."""
+
+    def __init__(self):
+        self.cols = np.empty(0, np.int64)
+        self.vals = np.empty(0)
+
+    def get(self, size):
+        """Arrays of at least ``size`` entries (their contents are left over: a kernel writes
+        every entry it reads)."""
+        if self.cols.shape[0] < size:
+            grown = int(1.25 * size) + 1024
+            self.cols = np.empty(grown, np.int64)
+            self.vals = np.empty(grown)
+        return self.cols, self.vals
+
+    @property
+    def nbytes(self):
+        return self.cols.nbytes + self.vals.nbytes
 
 
 @njit
