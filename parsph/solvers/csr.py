@@ -32,10 +32,6 @@ class RowScratch:
             self.vals = np.empty(grown)
         return self.cols, self.vals
 
-    @property
-    def nbytes(self):
-        return self.cols.nbytes + self.vals.nbytes
-
 
 @njit
 def merge_row(cols, vals, start, stop):
