@@ -56,8 +56,11 @@ def latest(tmp, which):
 @pytest.fixture
 def pc_reuse():
     """Keep the pressure preconditioner for up to 10 solves (-ppe_pc_refresh 10, docs/flow.md)
-    during a test: 3-4 BiCGSTAB iterations a step, and the AMG build is most of a step's cost
-    in the small surface-tension scenes.  Import it into a test module to use it."""
+    during a test.  With the PPE defaults since the Jacobi sweeps it saves about a tenth of the
+    solve time in a settling drop (the sessile drop at r0/dx = 6, 60 degrees, 50 ms: 9.8-10.4 s
+    against 10.9-12.2 s, 41 builds instead of 188) and costs that much or more in a drop that
+    moves across the substrate (docs/performance.md); the tests that use it are settling
+    drops.  Import it into a test module to use it."""
     from parsph.solvers.options import petsc
 
     opts = petsc().Options()
