@@ -4,7 +4,7 @@
 #
 #     sbatch parsph.slurm                                  # plain run
 #     sbatch parsph.slurm --end-time 0.02 --set laser.power=200
-#     sbatch parsph.slurm -ppe_ksp_type cg -ppe_pc_type gamg   # PETSc options
+#     sbatch parsph.slurm -ppe_pc_type bjacobi             # PETSc options
 #     REQUEUE=1 sbatch parsph.slurm                        # resubmit itself until done
 #
 # Arguments after the script name go to `python -m parsph` unchanged: parsph

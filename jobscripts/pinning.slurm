@@ -63,7 +63,9 @@ echo "pinning.slurm: job ${SLURM_JOB_ID:-?}, ${SLURM_NTASKS:-?} ranks, psi = $PS
      "r0/dx = $RES, $ACCEL m/s^2, results $OUT, started $(date -Is)"
 
 rc=0
-srun "$VENV/bin/python" -m parsph "$CASE" --out "$OUT" "${SETS[@]}" -ppe_pc_refresh 10 \
+# no -ppe_pc_refresh: in this case a reused hierarchy is rebuilt at 136 of 150 steps and
+# costs more than it saves (docs/performance.md)
+srun "$VENV/bin/python" -m parsph "$CASE" --out "$OUT" "${SETS[@]}" \
     ${RESTART[@]+"${RESTART[@]}"} "$@" || rc=$?
 
 echo "pinning.slurm: parsph exited with status $rc at $(date -Is)"
