@@ -29,13 +29,13 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 if ROOT not in sys.path:
     sys.path.insert(0, ROOT)
 
+# BoomerAMG's smoother and threshold as hypre sets them, then its coarsening too
+BEFORE = ("pc_hypre_boomeramg_strong_threshold=0.25 "
+          "pc_hypre_boomeramg_relax_type_all=symmetric-SOR/Jacobi")
 BUILTIN = {
     "parsph defaults": "",
-    "before (hybrid GS, threshold 0.25)": "pc_hypre_boomeramg_strong_threshold=0.25 "
-                                          "pc_hypre_boomeramg_relax_type_all=symmetric-SOR/Jacobi",
-    "hypre's defaults": "pc_hypre_boomeramg_strong_threshold=0.25 "
-                        "pc_hypre_boomeramg_relax_type_all=symmetric-SOR/Jacobi "
-                        "pc_hypre_boomeramg_coarsen_type=Falgout "
+    "before (hybrid GS, threshold 0.25)": BEFORE,
+    "hypre's defaults": BEFORE + " pc_hypre_boomeramg_coarsen_type=Falgout "
                         "pc_hypre_boomeramg_interp_type=classical "
                         "pc_hypre_boomeramg_P_max=0 pc_hypre_boomeramg_agg_nl=0",
     "Jacobi": "pc_type=jacobi",

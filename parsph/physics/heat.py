@@ -543,7 +543,7 @@ class HeatConduction(Term):
         ctx.refresh(["hidx", "species"])
         ptr, cols, vals, rhs = implicit_rows(
             p["x"], p["vol"], p["rho"], p["cp"], p["k"], p["T"], src, p["species"], p["hidx"],
-            nb.indptr, nb.indices, ctx.h, ctx.dim, dt, *self.rows.get(int(nb.indptr[n]) + n))
+            nb.indptr, nb.indices, ctx.h, ctx.dim, dt, *self.rows.for_rows(nb.indptr))
         try:
             sol, info = self.solver.solve(n, n_global, ptr, cols, vals, rhs, p.owned("T"))
         except SolveFailed as exc:

@@ -23,9 +23,11 @@ class RowScratch:
         self.cols = np.empty(0, np.int64)
         self.vals = np.empty(0)
 
-    def get(self, size):
-        """Arrays of at least ``size`` entries (their contents are left over: a kernel writes
-        every entry it reads)."""
+    def for_rows(self, indptr):
+        """Arrays with room for the rows of the neighbour list ``indptr`` plus a diagonal each
+        (row i at ``indptr[i] + i``, the layout the module docstring describes); their contents
+        are left over: a kernel writes every entry it reads."""
+        size = int(indptr[-1]) + indptr.shape[0] - 1
         if self.cols.shape[0] < size:
             grown = int(1.25 * size) + 1024
             self.cols = np.empty(grown, np.int64)
