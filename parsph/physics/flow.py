@@ -674,7 +674,8 @@ class IncompressibleFlow(Term):
         ptr, cols, vals, rhs, kind = ppe_assemble(
             p["x"], p["vol"], p["rho"], p["u"], p["p_ext"], p["species"], S, Sl, p["pidx"],
             nb.indptr, nb.indices, h, dim, dt, self.thr, self.beta0, self.g, self.hydrostatic_walls,
-            self.s_ref, self.wall_relaxation, *self.rows.for_rows(nb.indptr))
+            self.s_ref, self.wall_relaxation,
+            *self.rows.for_rows(nb.indptr, self.solver.index_dtype))
         # A liquid without any free-surface row, enclosed by walls whose rows (4.68) see only
         # liquid, is a pure Neumann problem: its pressure is fixed only up to a constant.
         # Then the right-hand side is projected onto the range (zero mean over the block), the

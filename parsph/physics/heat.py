@@ -543,7 +543,8 @@ class HeatConduction(Term):
         ctx.refresh(["hidx", "species"])
         ptr, cols, vals, rhs = implicit_rows(
             p["x"], p["vol"], p["rho"], p["cp"], p["k"], p["T"], src, p["species"], p["hidx"],
-            nb.indptr, nb.indices, ctx.h, ctx.dim, dt, *self.rows.for_rows(nb.indptr))
+            nb.indptr, nb.indices, ctx.h, ctx.dim, dt,
+            *self.rows.for_rows(nb.indptr, self.solver.index_dtype))
         try:
             sol, info = self.solver.solve(n, n_global, ptr, cols, vals, rhs, p.owned("T"))
         except SolveFailed as exc:

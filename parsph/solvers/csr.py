@@ -15,22 +15,24 @@ from ..jit import njit, prange
 
 
 class RowScratch:
-    """Scratch rows (int64 columns, float64 values) that an assembly kernel fills, kept between
-    steps and grown by a quarter beyond the largest request, so that their memory is touched
-    once rather than at every assembly."""
+    """Scratch rows (columns of the solver's index type, float64 values) that an assembly
+    kernel fills, kept between steps and grown by a quarter beyond the largest request, so that
+    their memory is touched once rather than at every assembly."""
 
     def __init__(self):
         self.cols = np.empty(0, np.int64)
         self.vals = np.empty(0)
 
-    def for_rows(self, indptr):
+    def for_rows(self, indptr, index_dtype=np.int64):
         """Arrays with room for the rows of the neighbour list ``indptr`` plus a diagonal each
         (row i at ``indptr[i] + i``, the layout the module docstring describes); their contents
-        are left over: a kernel writes every entry it reads."""
+        are left over: a kernel writes every entry it reads.  The columns have ``index_dtype``,
+        the solver's (:attr:`~parsph.solvers.krylov.LinearSolver.index_dtype`), which
+        :func:`compact` passes on, so that PETSc takes the packed rows without converting them."""
         size = int(indptr[-1]) + indptr.shape[0] - 1
-        if self.cols.shape[0] < size:
+        if self.cols.shape[0] < size or self.cols.dtype != np.dtype(index_dtype):
             grown = int(1.25 * size) + 1024
-            self.cols = np.empty(grown, np.int64)
+            self.cols = np.empty(grown, index_dtype)
             self.vals = np.empty(grown)
         return self.cols, self.vals
 
@@ -79,12 +81,14 @@ def merge_row(cols, vals, start, stop):
 
 @njit(parallel=True)
 def compact(starts, length, cols, vals):
-    """(ptr, cols, vals) of the rows ``cols[starts[i] : starts[i] + length[i]]``."""
+    """(ptr, cols, vals) of the rows ``cols[starts[i] : starts[i] + length[i]]``; ``ptr`` and
+    the columns have the scratch columns' integer type.  The arrays are new at every call: a
+    matrix that PETSc builds on them without a copy (one rank) keeps them."""
     n = length.shape[0]
-    ptr = np.zeros(n + 1, np.int64)
+    ptr = np.zeros(n + 1, cols.dtype)
     for i in range(n):
         ptr[i + 1] = ptr[i] + length[i]
-    out_c = np.empty(ptr[n], np.int64)
+    out_c = np.empty(ptr[n], cols.dtype)
     out_v = np.empty(ptr[n])
     for i in prange(n):
         src = starts[i]

@@ -59,6 +59,9 @@ class LinearSolver:
         self.ksp.setFromOptions()
         self.ksp.setInitialGuessNonzero(True)
         self.A = None
+        #: PETSc's index type (int32 unless PETSc was built with 64-bit indices): rows built
+        #: with it (:class:`~parsph.solvers.csr.RowScratch`) reach PETSc without a conversion
+        self.index_dtype = np.dtype(PETSc.IntType)
         opts = PETSc.Options(prefix)
         self.refresh = max(1, opts.getInt("pc_refresh", 1))
         self.growth = opts.getReal("pc_refresh_growth", 2.0)
@@ -79,13 +82,21 @@ class LinearSolver:
     def solve(self, n_own, n_global, indptr, cols, vals, rhs, x0, nullspace=None):
         """Solve with the owned rows (``indptr``, global ``cols``, ``vals``); warm start ``x0``.
 
+        On one rank the matrix is built on the arrays themselves (PETSc's
+        ``MatCreateSeqAIJWithArrays``; the matrix keeps them, so the caller must not write
+        into them afterwards: :func:`~parsph.solvers.csr.compact` returns new ones each call);
+        on more it copies them.  Index arrays of another type than :attr:`index_dtype` are
+        converted first.  The rows' columns must be ascending without duplicates
+        (:func:`~parsph.solvers.csr.merge_row`).
+
         ``nullspace``: a boolean mask of the owned rows on which the constant vector is in the
         matrix's null space (a pure Neumann block); the right-hand side must be consistent."""
         PETSc = self.PETSc
         t0 = time.perf_counter()
-        A = PETSc.Mat().createAIJ(size=((n_own, n_global), (n_own, n_global)),
-                                  csr=(indptr.astype(PETSc.IntType), cols.astype(PETSc.IntType),
-                                       vals), comm=self.comm)
+        csr = (np.asarray(indptr, self.index_dtype), np.asarray(cols, self.index_dtype),
+               np.ascontiguousarray(vals, dtype=PETSc.ScalarType))
+        A = PETSc.Mat().createAIJWithArrays(size=((n_own, n_global), (n_own, n_global)),
+                                            csr=csr, comm=self.comm)
         A.assemble()
         b = PETSc.Vec().createWithArray(np.ascontiguousarray(rhs, dtype=PETSc.ScalarType),
                                         size=(n_own, n_global), comm=self.comm)
