@@ -227,7 +227,10 @@ class Scene:
     curvature where S_a < S_flat, see :class:`parsph.physics.surface_tension.CSF`),
     ``nonwetting_normals`` (wetting, Theta_inf > 90: "liquid", the liquid-only normals of
     Eq. 6.6 as the thesis; "all": from all neighbours as Eq. 6.31, see
-    :mod:`parsph.physics.wetting`),
+    :mod:`parsph.physics.wetting`), ``solid_normals`` (wetting: "smoothed", the default, the unit
+    solid normal n^sf of Eqs. 6.36-6.43 from Eq. 6.34; "raw": from Eq. 6.33 at the liquid
+    particle, as the thesis's symbols read, which holds a drop at an edge better,
+    docs/wetting.md),
     ``laplace_smoothing`` (True: the Young-Laplace p_o averaged over the free-surface band;
     False: per particle as in Eq. 6.16; also for ``csf_force="boundary"``),
     ``csf_force`` ("body": the CSF force of Eq. 6.28 on the particles with a kept normal, as the
@@ -252,7 +255,7 @@ class Scene:
                    "normal_threshold", "contact_angle", "contact_angle_solid", "monitor_every",
                    "pairwise_range", "marangoni_layer", "marangoni_delta", "shepard_scaling",
                    "laplace_smoothing", "csf_force", "concave_guard", "nonwetting_normals",
-                   "energy_budget")
+                   "solid_normals", "energy_budget")
 
     def __init__(self, name, *, physics, dx, end_time, h_over_dx=1.2, cfl=0.25, dim=3,
                  domain=None, periodic=(), max_steps=None, output_every=None, output_fields=None,
@@ -270,7 +273,8 @@ class Scene:
                  normal_threshold=0.1, contact_angle=None, contact_angle_solid=None,
                  pairwise_range=2.0, marangoni_layer=None, marangoni_delta="normalised",
                  shepard_scaling=None, laplace_smoothing=True, csf_force="body",
-                 concave_guard=False, nonwetting_normals="liquid", monitor=None,
+                 concave_guard=False, nonwetting_normals="liquid", solid_normals="smoothed",
+                 monitor=None,
                  monitor_every=0.0, description=""):
         self.name = str(name)
         self.physics = list(physics)
@@ -332,6 +336,7 @@ class Scene:
         self.csf_force = csf_force
         self.concave_guard = concave_guard
         self.nonwetting_normals = nonwetting_normals
+        self.solid_normals = solid_normals
         self.monitor = monitor
         self.monitor_every = monitor_every
         self.description = description

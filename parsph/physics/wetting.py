@@ -11,6 +11,11 @@ Common to both branches (Eqs. 6.33-6.36, 6.38-6.41):
 * solid normals n^sf_a = -sum_{b in s} V_b grad W_ab (6.33) on every particle, smoothed over
   the solid neighbours with 1/S^s_a (6.34, 6.35) and normalised: they point out of the solid,
   into the liquid.  "Solid" is every particle that is not liquid (species solid and wall).
+  Scene setting ``solid_normals`` (default "smoothed"): "raw" takes 6.33 at the liquid
+  particle, normalised, the n^sf that 6.36-6.43 write.  On a plane both are the wall's
+  normal; half a spacing above a 90-degree edge the smoothed one turns by at most about 50
+  degrees beyond it, the raw one on towards the second face (74 degrees 3.5 dx beyond it,
+  tests/unit/test_solid_normals.py), which holds a drop at the edge better (docs/wetting.md).
 * contact-line particles Omega^slg (6.41): liquid particles with a kept normal (|n~| > eps)
   that have a solid particle within the kernel support (S^s_a > 0) and whose normal is not
   (anti)parallel to n^sf: |n^lg . n^sf| <= 0.995 (the thesis's guard n^lg . n^sf <= 0.995 of
@@ -85,6 +90,21 @@ from .surface_tension import (NEIGHBOURS_ALL, NEIGHBOURS_SOLID, NORMAL_FIELDS, _
 LIQUID = SPECIES["liquid"]
 PARALLEL_GUARD = 0.995     # |n^lg . n^sf| above which no correction is applied (Sec. 6.2.1.1)
 L_SWITCH_SHEPARD = 0.6     # S_a below which L^l replaces L of Eq. 6.46 (Sec. 6.2.1.1)
+
+
+@njit(parallel=True)
+def unit_rows(v, species, out):
+    """``out[a]`` = v_a / |v_a| for the liquid rows with v_a != 0, else 0 (Eq. 6.33's hat)."""
+    for i in prange(out.shape[0]):
+        m = math.sqrt(v[i, 0] * v[i, 0] + v[i, 1] * v[i, 1] + v[i, 2] * v[i, 2])
+        if species[i] != LIQUID or m == 0.0:
+            out[i, 0] = 0.0
+            out[i, 1] = 0.0
+            out[i, 2] = 0.0
+        else:
+            out[i, 0] = v[i, 0] / m
+            out[i, 1] = v[i, 1] / m
+            out[i, 2] = v[i, 2] / m
 
 
 @njit(parallel=True)
@@ -243,6 +263,7 @@ class Wetting(Term):
     fields = dict(NORMAL_FIELDS, n_sf=(np.float64, 3))
     output = ("n_sf",)
     NONWETTING_NORMALS = ("liquid", "all")
+    SOLID_NORMALS = ("raw", "smoothed")
 
     def __init__(self, scene):
         super().__init__(scene)
@@ -253,6 +274,11 @@ class Wetting(Term):
         # (as printed); -1 only for the experiment that shows the printed sign's supplement
         # angle (cases/validation/sessile_drop.py ``printed_sign``, docs/wetting.md)
         self.cos_sign = -1.0 if getattr(scene, "wetting_printed_sign", False) else 1.0
+        self.solid_normals = getattr(scene, "solid_normals", "smoothed")
+        if self.solid_normals not in self.SOLID_NORMALS:
+            raise InputError("solid_normals", "'raw' (the normalised Eq. 6.33 at the liquid "
+                             "particle, the thesis's n^sf of 6.36-6.43) or 'smoothed' (Eq. "
+                             "6.34, the solid's own normals averaged)", repr(self.solid_normals))
         self.nonwetting_normals = getattr(scene, "nonwetting_normals", "liquid")
         if self.nonwetting_normals not in self.NONWETTING_NORMALS:
             raise InputError("nonwetting_normals", "'liquid' (Eq. 6.47's liquid-only normals, "
@@ -291,9 +317,17 @@ class Wetting(Term):
         return self.wetting_branch or self.nonwetting_normals == "all"
 
     def _solid_normals(self, ctx, nb):
-        """n^sf of Eqs. 6.33-6.35 into ``n_sf`` (owned liquid rows, unit or zero)."""
+        """The unit solid normal n^sf into ``n_sf`` (owned liquid rows, unit or zero): with
+        ``solid_normals="raw"`` the normalised 6.33 at the liquid particle itself, the n^sf of
+        6.36-6.43 as the thesis writes them; with "smoothed" the normalised 6.34, the wall
+        particles' own 6.33 averaged over the particle's solid neighbours (6.35)."""
         p = ctx.particles
         n = p.n_own
+        if self.solid_normals == "raw":
+            raw_normals(p["x"], p["vol"], p["species"], NEIGHBOURS_SOLID, True, nb.indptr,
+                        nb.indices, ctx.h, ctx.dim, p["n_raw"][:n])
+            unit_rows(p["n_raw"][:n], p["species"], p["n_sf"][:n])
+            return
         raw_normals(p["x"], p["vol"], p["species"], NEIGHBOURS_SOLID, False, nb.indptr,
                     nb.indices, ctx.h, ctx.dim, p["n_raw"][:n])
         ctx.refresh(["n_raw"])

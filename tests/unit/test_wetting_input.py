@@ -127,3 +127,9 @@ def test_sessile_cap_and_pair_forces():
     assert list(prep.scene.physics) == ["flow", "pairwise_tension"]
     pair = next(t for t in prep.terms if t.name == "pairwise_tension")
     assert pair.s_ls == pytest.approx(0.25 * pair.s_ll)      # (1 + cos 120) / 2
+
+
+def test_bad_solid_normals():
+    with pytest.raises(InputError, match="solid_normals"):
+        prepare_case(SESSILE, MPI.COMM_SELF, sets={"r0_over_dx": 3.0, "contact_angle": 60.0,
+                                                   "solid_normals": "wall"})

@@ -11,7 +11,13 @@ it at 70 ms, with 75 % of the liquid more than h down the second plane (0.99 r0 
 40 ms after the switch, with the 50 ms settle too).  At this resolution the drop's front
 reaches the edge while it settles (the wetting model spreads the coarse drop beyond its
 75-degree cap), so only the outcome is checked.  docs/validation.md has r0/dx = 8 and 12 for
-all four angles, where the 90-degree drop passes too (the thesis's is pinned).
+all four angles.
+
+The second test pushes the same drop at a 90-degree edge (Gibbs: Theta_inf + psi = 165) with
+two thirds of the thesis's force, on the same schedule.  With the solid normal n^sf of
+Eqs. 6.36-6.43 taken from Eq. 6.33 at the liquid particle (``solid_normals="raw"``, as the
+thesis's symbols read) the edge holds it; with the smoothed 6.34 (the default) the liquid ran
+down the face (tests/unit/test_solid_normals.py has the two normals at an edge).
 """
 from mpi4py import MPI
 
@@ -42,3 +48,18 @@ def test_drop_passes_a_shallow_edge(tmp_path, pc_reuse):
     assert m["gibbs_angle_deg"] == 97.5
     assert m["edge_angle_before_passage_deg"] > 97.5 - 15.0, m
     assert 202.5 - 15.0 < m["edge_angle_max_deg"] < 202.5 + 10.0, m
+
+
+def test_drop_held_at_a_right_angle_edge(tmp_path, pc_reuse):
+    """psi = 90, f_g = (5, 0, -5) m/s^2 from 30 ms, to 70 ms (153 s with three runs on two
+    cores).  Measured at 70 ms: centre 0.55 r0 before the edge, 0.4 % of the liquid more than
+    h down the face; with ``solid_normals="smoothed"`` 0.33 r0 and 11.8 %.  The bounds lie
+    between the two."""
+    s = run_case(CASE, MPI.COMM_SELF, out=str(tmp_path),
+                 sets={"psi": 90.0, "resolution": 6.0, "accel": 5.0, "settle": 0.03,
+                       "end_time": 0.07, "samples": 14, "solid_normals": "raw"})
+    assert s["status"] == "completed" and s["terms"]["flow"]["retries"] == 0
+    m = s["metrics"]
+    assert s["errors"]["outcome"] == 0.0 and m["passed"] == 0
+    assert m["liquid_beyond_edge_share"] < 0.05, m
+    assert m["centre_beyond_edge_over_r0"] < -0.4, m
