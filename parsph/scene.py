@@ -229,8 +229,8 @@ class Scene:
     Eq. 6.6 as the thesis; "all": from all neighbours as Eq. 6.31, see
     :mod:`parsph.physics.wetting`), ``solid_normals`` (wetting: "smoothed", the default, the unit
     solid normal n^sf of Eqs. 6.36-6.43 from Eq. 6.34; "raw": from Eq. 6.33 at the liquid
-    particle, as the thesis's symbols read, which holds a drop at an edge better,
-    docs/wetting.md),
+    particle, as the thesis's symbols read: it holds a drop at an edge better at r0/dx = 6-8,
+    not at 12, docs/wetting.md),
     ``laplace_smoothing`` (True: the Young-Laplace p_o averaged over the free-surface band;
     False: per particle as in Eq. 6.16; also for ``csf_force="boundary"``),
     ``csf_force`` ("body": the CSF force of Eq. 6.28 on the particles with a kept normal, as the

@@ -15,7 +15,8 @@ Common to both branches (Eqs. 6.33-6.36, 6.38-6.41):
   particle, normalised, the n^sf that 6.36-6.43 write.  On a plane both are the wall's
   normal; half a spacing above a 90-degree edge the smoothed one turns by at most about 50
   degrees beyond it, the raw one on towards the second face (74 degrees 3.5 dx beyond it,
-  tests/unit/test_solid_normals.py), which holds a drop at the edge better (docs/wetting.md).
+  tests/unit/test_solid_normals.py); it holds a drop at an edge better at r0/dx = 6-8, not at
+  12, and lets a thin film over a substrate's rim (docs/wetting.md).
 * contact-line particles Omega^slg (6.41): liquid particles with a kept normal (|n~| > eps)
   that have a solid particle within the kernel support (S^s_a > 0) and whose normal is not
   (anti)parallel to n^sf: |n^lg . n^sf| <= 0.995 (the thesis's guard n^lg . n^sf <= 0.995 of
