@@ -53,10 +53,12 @@ OSC = ROOT / "cases" / "validation" / "drop_oscillation.py"
      ("curvature", "n_sf")),
     (SESSILE, {"r0_over_dx": 5.0, "contact_angle": 60.0, "csf_force": "boundary"},
      ("curvature", "p")),
+    (SESSILE, {"r0_over_dx": 5.0, "contact_angle": 60.0, "solid_normals": "raw"},
+     ("curvature", "n_sf")),
     (CAVITY, {"L_over_dx": 24.0, "ny": 8}, ("f_marangoni", "T")),
     (OSC, {"resolution": 6.0, "energy_budget": True}, ("p",)),
-], ids=["wetting_60", "wetting_120", "wetting_120_all", "wetting_60_boundary", "marangoni",
-        "csf_stress_viscosity"])
+], ids=["wetting_60", "wetting_120", "wetting_120_all", "wetting_60_boundary",
+        "wetting_60_raw_solid_normals", "marangoni", "csf_stress_viscosity"])
 def test_wetting_and_marangoni_one_vs_two_ranks(shared_tmp, case, sets, fields):
     """Wetting (solid normals, the contact-line set, temporary solid normals: more ghost fields),
     Marangoni (T's ghosts, the one-layer selection) and the oscillating CSF drop with the
