@@ -274,8 +274,7 @@ class Scene:
                  pairwise_range=2.0, marangoni_layer=None, marangoni_delta="normalised",
                  shepard_scaling=None, laplace_smoothing=True, csf_force="body",
                  concave_guard=False, nonwetting_normals="liquid", solid_normals="smoothed",
-                 monitor=None,
-                 monitor_every=0.0, description=""):
+                 monitor=None, monitor_every=0.0, description=""):
         self.name = str(name)
         self.physics = list(physics)
         self.dx = dx
