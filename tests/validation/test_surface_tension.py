@@ -67,9 +67,10 @@ def test_young_laplace_drop_oscillation_period(tmp_path):
     14.1 % at r0/dx = 25; ours 3.8 % at 12, docs/validation.md).  Bound 0.2 on the error and the
     period on the long side.  The period goes as 1/sqrt(sigma): a Laplace pressure twice too
     large would give 0.0258 s, shorter than Rayleigh's (the second bound), half of it 0.0516 s
-    (64 %, the first), while the coarse drop's known slowness passes.  The damped cosine fits the x semi-axis to 1.1 % of its
-    amplitude (bound 5 %), and its damping, 18.6 1/s, is within 9 % of Eq. 6.60's 20.5 at the
-    case's viscosity (bound 30 %: the period's resolution error is the larger here)."""
+    (64 %, the first), while the coarse drop's known slowness passes.  The damped cosine fits
+    the x semi-axis to 1.1 % of its amplitude (bound 5 %), and its damping, 18.6 1/s, is within
+    9 % of Eq. 6.60's 20.5 at the case's viscosity (bound 30 %: the period's resolution error is
+    the larger here)."""
     s = run_case(OSC, MPI.COMM_SELF, out=str(tmp_path),
                  sets={"method": "young_laplace", "resolution": 8.0})
     e, m = s["errors"], s["metrics"]
