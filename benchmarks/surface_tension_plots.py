@@ -4,8 +4,8 @@ Reads the results folders of runs of the Chapter 6 cases (each with ``summary.js
 ``monitor_steps.csv``; a ``python -m parsph study`` folder holds one per setting) and writes,
 into ``--out`` (default docs/figures):
 
-* ``laplace_error.png``: the Laplace-jump error against particles and wall time, YL and CSF,
-  with the thesis's points;
+* ``laplace_error.png`` (``--laplace-name``): the Laplace-jump error against particles and
+  wall time, YL and CSF, with the thesis's points, the bars the spread of the averaged samples;
 * ``drop_oscillation.png``: the drop's x semi-axis (from its second moment; the half extent
   for runs older than that monitor field) over r0 against t/T, with Eq. 6.60's damped cosine;
 * ``plateau_rayleigh.png``: the smallest and largest filament radius against t/t_c;
@@ -80,7 +80,7 @@ def table(rows, keys):
     return "\n".join(lines)
 
 
-def plot_laplace(rows, out):
+def plot_laplace(rows, out, name="laplace_error.png"):
     fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
     for method, marker in (("young_laplace", "o"), ("csf", "s")):
         sel = sorted([s for s in rows if s["case"].endswith(method)], key=lambda s: s["particles"])
@@ -89,18 +89,23 @@ def plot_laplace(rows, out):
         n = [s["particles"] for s in sel]
         e = [100 * s["errors"]["laplace_pressure"] for s in sel]
         w = [s["wall_time_s"] for s in sel]
-        a.loglog(n, e, marker + "-", label=f"parsph {method}")
-        b.loglog(w, e, marker + "-", label=f"parsph {method}")
+        # bars: the spread (std) of the averaged samples' core pressure, where the run has it
+        bar = [100 * s["metrics"].get("p_core_sample_std_rel", 0.0) for s in sel]
+        a.errorbar(n, e, yerr=bar, fmt=marker + "-", capsize=3, label=f"parsph {method}")
+        b.errorbar(w, e, yerr=bar, fmt=marker + "-", capsize=3, label=f"parsph {method}")
         tn, te = THESIS_LAPLACE[method]
         a.loglog(tn, [100 * v for v in te], marker + "--", mfc="none", label=f"thesis {method}")
+    for ax in (a, b):
+        ax.set_xscale("log")
+        ax.set_yscale("log")
     a.set_xlabel("particles")
-    a.set_ylabel("error of the Laplace jump [%]")
+    a.set_ylabel("error of the Laplace jump [%] (bars: sample spread)")
     b.set_xlabel("wall time, one rank [s]")
     for ax in (a, b):
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "laplace_error.png"), dpi=110)
+    fig.savefig(os.path.join(out, name), dpi=110)
 
 
 def plot_series(rows, out, name, x_of, ys, ylabels, xlabel):
@@ -166,6 +171,9 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("roots", nargs="+")
     ap.add_argument("--out", default=os.path.join("docs", "figures"))
+    ap.add_argument("--laplace-name", default="laplace_error.png",
+                    help="file name of the Laplace-jump plot (laplace_error_csf.png for the CSF "
+                         "runs alone)")
     args = ap.parse_args(argv)
     rows = runs(args.roots)
     os.makedirs(args.out, exist_ok=True)
@@ -175,7 +183,8 @@ def main(argv=None):
         key = "laplace_drop" if key.startswith("laplace_drop") else key
         key = "drop_oscillation" if key.startswith("drop_oscillation") else key
         groups.setdefault(key, []).append(s)
-    keys = {"laplace_drop": ["laplace_pressure", "p_core_Pa", "shell_minus_core_rel", "p_std_inner_rel"],
+    keys = {"laplace_drop": ["laplace_pressure", "p_core_Pa", "p_core_sample_std_rel",
+                             "shell_minus_core_rel", "p_std_inner_rel"],
             "drop_oscillation": ["omega", "damping", "period", "omega_fit", "lambda_fit",
                                  "lambda_fit_aspect", "lambda_fit_extent"],
             "plateau_rayleigh": ["tear_off_t_over_tc", "tear_off_vs_thesis", "r_max_end_over_r0"],
@@ -190,7 +199,7 @@ def main(argv=None):
         print(f"\n### {name}\n")
         print(table(sel, keys.get(name, list(sel[0].get("errors", {})))))
     if "laplace_drop" in groups:
-        plot_laplace(groups["laplace_drop"], args.out)
+        plot_laplace(groups["laplace_drop"], args.out, args.laplace_name)
     if "drop_oscillation" in groups:
         plot_oscillation(groups["drop_oscillation"], args.out)
     if "plateau_rayleigh" in groups:

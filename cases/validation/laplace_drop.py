@@ -15,7 +15,7 @@ core, and the standard deviation over r < 0.8 r0, both relative to 20 Pa and ave
 same samples); the largest speed and how far the centre of mass moved.  Samples taken right
 after a step shortened to land on an output time or the end (dt under 0.9 of the full step)
 are left out (``samples_after_short_steps``): a CSF drop's pressure then swings by up to half
-the jump.
+the jump.  ``p_core_sample_std_rel`` is the spread of the averaged samples' core pressure.
 Thesis: YL 13.6 % (r0/dx = 10) -> 2.5 % (40); CSF 18.0 % (10) -> 1.0 % (40).
 
     python -m parsph cases/validation/laplace_drop.py --set method=csf --set resolution=15
@@ -35,7 +35,9 @@ PARAMETERS = dict(
     normal_threshold=None,       # epsilon_n h; None: as the thesis per method and resolution
     end_time=0.1,                # the pressure of an incompressible drop at rest is set at once;
     cfl=0.25,                    # the thesis ran 1 s (its figures average 0.8-1.0 s)
-    samples=20,                  # monitor samples over the run
+    samples=100,                 # monitor samples over the run: the CSF drop's core pressure
+                                 # swings by +-4 Pa between samples 5 ms apart at r0/dx = 10,
+                                 # so the last fifth needs more than the 4 samples of 20
     shepard_scaling=None,        # the (1 + 1/S) of Eqs. 6.15/6.28 (True, the default) or 2
                                  # (Eqs. 6.2/6.27, False)
 )
@@ -104,7 +106,8 @@ def build(p):
         # dt, and a step a quarter as long gave a CSF drop 6.7-9.6 Pa instead of 16-19
         full = max(row["dt"] for row in late)
         kept = [row for row in late if row["dt"] >= 0.9 * full] or late
-        p_core = float(np.mean([row["p_core"] for row in kept]))
+        cores = [row["p_core"] for row in kept]
+        p_core = float(np.mean(cores))
         p_shell = float(np.mean([row["p_shell"] for row in kept]))
         stds = [row["p_std_inner"] for row in kept if "p_std_inner" in row]
         # a series written before the monitor had it: the final state's
@@ -120,6 +123,8 @@ def build(p):
                             "spacing_mean_over_dx": gap[0], "spacing_min_over_dx": gap[1],
                             "farthest_over_r0": analysis.farthest(run, c) / p.r0,
                             "samples_averaged": len(kept),
+                            # the spread of the averaged samples (std / 20 Pa)
+                            "p_core_sample_std_rel": float(np.std(cores)) / dp_exact,
                             "samples_after_short_steps": len(late) - len(kept), "h_over_dx": hdx,
                             "normal_threshold": eps, "eta": eta},
                 "reference": "Young-Laplace jump 2 sigma / r0 = %.4g Pa (Eq. 6.2)" % dp_exact,

@@ -21,16 +21,17 @@ def test_laplace_pressure_jump(tmp_path, method, scaling, bound, spacing):
     """r0/dx = 8 for 0.05 s: the core pressure is 20 Pa within ``bound`` and the drop keeps
     its particles apart (mean nearest-neighbour distance above ``spacing`` dx; 1 on the lattice).
 
-    Young-Laplace with Eq. 6.15's (1 + 1/S) (the default): measured 35.9 %, spacing 0.84 dx
+    Young-Laplace with Eq. 6.15's (1 + 1/S) (the default): measured 35.8 %, spacing 0.84 dx
     (26.6 % at r0/dx = 10 and 0.1 s; thesis 13.6 %); with 2 sigma kappa (``shepard_scaling``
     False): 15.5 %, 0.99 dx (9.9 % at 10).  The (1 + 1/S) raises p_o in the outer layers of the
     free-surface band, and with the outer-pressure gradient the core takes the band's mean
     (docs/surface_tension.md).  With the printed gradient and no band average, 6.9 % but 0.38 dx:
-    the surface layers had clumped.  CSF: measured 14.2 %, spacing 0.80 dx: its band curvature
-    is 19 % high on this lattice and converges from above (docs; thesis 18.0 % at r0/dx = 10;
-    5.0 % with the old correction matrix, whose error grew with resolution).  A coarser drop and a
-    shorter run are worse, and a sign error in the curvature or the force would give a negative
-    pressure or an error near 100 %."""
+    the surface layers had clumped.  CSF: measured 17.6 %, spacing 0.80 dx (the 20 samples of
+    the last fifth spread by 6.1 % of 20 Pa; 14.2 % from the 4 samples of the case's former
+    default): its band curvature is 19 % high on this lattice and converges from above
+    (docs; thesis 18.0 % at r0/dx = 10; 5.0 % with the old correction matrix, whose error grew
+    with resolution).  A coarser drop and a shorter run are worse, and a sign error in the
+    curvature or the force would give a negative pressure or an error near 100 %."""
     sets = {"method": method, "resolution": 8.0, "end_time": 0.05}
     if scaling is not None:
         sets["shepard_scaling"] = scaling
