@@ -33,8 +33,9 @@ def main(out, dirs):
         delta = p.get("marangoni_delta") or (
             "normalised" if "delta_scale_max" in s.get("terms", {}).get("marangoni", {})
             else "1/dx")
+        fr = "" if p.get("Fr", 6.76e-2) == 6.76e-2 else f", Fr {p['Fr']:g}"
         ax.plot(m["profile_u"], z, marker, label=f"SPH L/dx = {p['L_over_dx']:g} "
-                f"(delta_s {delta})")
+                f"(delta_s {delta}{fr})")
         share = m.get("force_per_area_over_tau")
         print(f"| {p['L_over_dx']:g} | {delta} | {s['particles']} | {s['steps']} "
               f"| {s['wall_time_s']:.0f} | {s['errors']['u_x_profile']:.4f} | {m['u_surface']:.4f} "

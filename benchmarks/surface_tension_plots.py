@@ -80,6 +80,20 @@ def table(rows, keys):
     return "\n".join(lines)
 
 
+def core_spread(s):
+    """The run's ``p_core_sample_std_rel``; for runs made before the case reported it, the
+    same from its monitor: the samples of the last fifth without those after a shortened step
+    (cases/validation/laplace_drop.py), over 2 sigma / r0."""
+    if "p_core_sample_std_rel" in s["metrics"]:
+        return s["metrics"]["p_core_sample_std_rel"]
+    late = [r for r in s["_monitor"] if r["time"] >= 0.8 * s["sim_time"] - 1e-15]
+    if not late:
+        return 0.0
+    full = max(r["dt"] for r in late)
+    dp = 2 * s["parameters"]["sigma"] / s["parameters"]["r0"]
+    return float(np.std([r["p_core"] for r in late if r["dt"] >= 0.9 * full])) / dp
+
+
 def plot_laplace(rows, out, name="laplace_error.png"):
     fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
     for method, marker in (("young_laplace", "o"), ("csf", "s")):
@@ -89,8 +103,8 @@ def plot_laplace(rows, out, name="laplace_error.png"):
         n = [s["particles"] for s in sel]
         e = [100 * s["errors"]["laplace_pressure"] for s in sel]
         w = [s["wall_time_s"] for s in sel]
-        # bars: the spread (std) of the averaged samples' core pressure, where the run has it
-        bar = [100 * s["metrics"].get("p_core_sample_std_rel", 0.0) for s in sel]
+        # bars: the spread (std) of the averaged samples' core pressure
+        bar = [100 * core_spread(s) for s in sel]
         a.errorbar(n, e, yerr=bar, fmt=marker + "-", capsize=3, label=f"parsph {method}")
         b.errorbar(w, e, yerr=bar, fmt=marker + "-", capsize=3, label=f"parsph {method}")
         tn, te = THESIS_LAPLACE[method]
