@@ -96,7 +96,7 @@ def core_spread(s):
 
 def plot_laplace(rows, out, name="laplace_error.png"):
     fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
-    for method, marker in (("young_laplace", "o"), ("csf", "s")):
+    for method, marker, colour in (("young_laplace", "o", "C0"), ("csf", "s", "C1")):
         sel = sorted([s for s in rows if s["case"].endswith(method)], key=lambda s: s["particles"])
         if not sel:
             continue
@@ -105,10 +105,12 @@ def plot_laplace(rows, out, name="laplace_error.png"):
         w = [s["wall_time_s"] for s in sel]
         # bars: the spread (std) of the averaged samples' core pressure
         bar = [100 * core_spread(s) for s in sel]
-        a.errorbar(n, e, yerr=bar, fmt=marker + "-", capsize=3, label=f"parsph {method}")
-        b.errorbar(w, e, yerr=bar, fmt=marker + "-", capsize=3, label=f"parsph {method}")
+        for ax, xs in ((a, n), (b, w)):
+            ax.errorbar(xs, e, yerr=bar, fmt=marker + "-", color=colour, capsize=3,
+                        label=f"parsph {method}")
         tn, te = THESIS_LAPLACE[method]
-        a.loglog(tn, [100 * v for v in te], marker + "--", mfc="none", label=f"thesis {method}")
+        a.loglog(tn, [100 * v for v in te], marker + "--", color=colour, mfc="none",
+                 label=f"thesis {method}")
     for ax in (a, b):
         ax.set_xscale("log")
         ax.set_yscale("log")
