@@ -41,6 +41,10 @@ def test_laplace_pressure_jump(tmp_path, method, scaling, bound, spacing):
     assert err < bound, err
     assert s["terms"]["flow"]["retries"] == 0
     assert s["metrics"]["spacing_mean_over_dx"] > spacing, s["metrics"]
+    # the average is over the last fifth's samples (20 of the case's 100 here, 19-20 kept):
+    # the CSF drop's samples spread by 6.1 % of 20 Pa, so four or five of them (the former
+    # default) moved its error by 3 points
+    assert s["metrics"]["samples_averaged"] >= 15, s["metrics"]
 
 
 def test_csf_drop_oscillation_frequency_and_damping(tmp_path):
