@@ -36,8 +36,8 @@ PARAMETERS = dict(
     end_time=0.1,                # the pressure of an incompressible drop at rest is set at once;
     cfl=0.25,                    # the thesis ran 1 s (its figures average 0.8-1.0 s)
     samples=100,                 # monitor samples over the run: the CSF drop's core pressure
-                                 # swings by +-4 Pa between samples 5 ms apart at r0/dx = 10,
-                                 # so the last fifth needs more than the 4 samples of 20
+                                 # spreads by 6-8 % of the jump between samples at r0/dx =
+                                 # 8-15, so the last fifth needs more than the 4 of 20
     shepard_scaling=None,        # the (1 + 1/S) of Eqs. 6.15/6.28 (True, the default) or 2
                                  # (Eqs. 6.2/6.27, False)
 )
