@@ -111,13 +111,12 @@ def plot_laplace(rows, out, name="laplace_error.png"):
         tn, te = THESIS_LAPLACE[method]
         a.loglog(tn, [100 * v for v in te], marker + "--", color=colour, mfc="none",
                  label=f"thesis {method}")
-    for ax in (a, b):
-        ax.set_xscale("log")
-        ax.set_yscale("log")
     a.set_xlabel("particles")
     a.set_ylabel("error of the Laplace jump [%] (bars: sample spread)")
     b.set_xlabel("wall time, one rank [s]")
     for ax in (a, b):
+        ax.set_xscale("log")
+        ax.set_yscale("log")
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=8)
     fig.tight_layout()
