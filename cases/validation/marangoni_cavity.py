@@ -41,12 +41,13 @@ Thesis (Fig. 6.23): 1.5 % at L/dx = 80 down to 0.15 % at L/dx = 640.
 Also reported: the Marangoni force per area over the centre half against tau = sigma_T Delta
 T/L (``force_per_area_over_tau``; 0.85-0.93 with delta_s = 1/dx, the one-layer set losing
 particles on the sheared surface, 0.92-0.96 with the default normalised delta_s).
-Measured (2-core VM shared with other jobs, one rank, ny = 8, normalised delta_s,
-docs/marangoni.md): L/dx = 24 to 0.016 s, 777 steps, 99 s wall, 4.9 %; L/dx = 40 to 0.015 s,
-942 steps, 311 s wall, 7.8 %; L/dx = 80 to 0.015 s, 1,574 steps, 947 s wall, 7.0 % (thesis
-1.5 %): the force is right, the shape of the profile is not (the return flow 20-30 % weak):
-the momentum operators at the free surface and under the strong hydrostatic pressure
-(flow.py), docs/marangoni.md.
+Free-surface rows (4.49, 4.36) for S_a <= ``free_surface_shepard`` = 0.99, not the thesis's 0.95:
+at h = 2 dx the second layer of a flat surface has S = 0.933, and with 0.95 its particles
+gather under the threshold, the column swells by 2.6 % and the error grows with resolution.
+Also reported: ``column_height_change``, twice the liquid's mean height over H, less 1.
+Measured (2-core VM, two to three runs at a time, one rank each, ny = 8, to 0.015 s,
+docs/marangoni.md): L/dx = 24 / 40 / 80 give 8.8 / 3.7 / 1.7 % in 57 / 188 / 880 s
+(thesis 1.5 % at 80); with 0.95 they give 5.3 / 6.6 / 7.4 %.
 
     python -m parsph cases/validation/marangoni_cavity.py --set L_over_dx=40 --out /tmp/marangoni_40
     python -m parsph study cases/validation/marangoni_cavity.py
@@ -64,6 +65,13 @@ PARAMETERS = dict(
     dT=400.0, T_cold=300.0,  # Delta T [K] and the cold wall's temperature
     u_max=0.1894, Fr=6.76e-2,  # Eq. 6.77 fixes g = (u_max/Fr)^2 / L
     h_over_dx=2.0,
+    # S_a at or below which a liquid particle takes the free-surface rows 4.49 and 4.36 (the
+    # thesis's 0.95 in Eq. 6.70).  At h = 2 dx a flat lattice's layers have S = 0.688, 0.933,
+    # 0.997, 1.0005 from the top: with 0.95 the second layer's particles gather just under the
+    # threshold, the column swells by 2.6 % and the surface sloshes, and the error grows with
+    # resolution (7.4 % at L/dx = 80); 0.99, well clear of the second layer, gives 1.7 % at 80
+    # (docs/marangoni.md, "The free-surface threshold")
+    free_surface_shepard=0.99,
     wall_T="constant",       # or "face" (module docstring)
     marangoni_layer="cone",  # Omega^v: "cone" (docs/marangoni.md) or "shepard" (S <= 0.95)
     marangoni_delta="normalised",  # delta_s: 1/dx over the layer's areal density, or "1/dx"
@@ -116,6 +124,7 @@ def build(p):
                   h_over_dx=p.h_over_dx, cfl=p.cfl, end_time=p.end_time,
                   output_every=p.end_time / 3, gravity=(0.0, 0.0, -g), periodic=(1,),
                   heat_scheme=p.heat_scheme, monitor_every=p.end_time / p.samples,
+                  free_surface_shepard=p.free_surface_shepard,
                   domain=((-w, 0.0, -w), (L + w, W, top + 2 * dx)))
     scene.marangoni_layer = p.marangoni_layer
     scene.marangoni_delta = p.marangoni_delta
@@ -212,6 +221,10 @@ def build(p):
         mid = np.abs(x[:, 0] - 0.5 * L) < 0.25 * L
         tau = p.sigma_T * p.dT / L
         force_share = run.sum(np.sum(fx[mid])) * p.rho * dx ** 3 / (0.5 * L * W * tau)
+        # the liquid's mean height against H/2, that of the initial lattice (and of any
+        # column of depth H): how much the column has swollen (> 0) or sunk
+        xl = run.x("liquid")
+        mean_z = run.sum(np.sum(xl[:, 2])) / max(run.sum(len(xl)), 1)
         return {"metrics": {"u_surface": u_s, "u_surface_exact": u_s_exact,
                             "u_max_exact": u_surface_exact,
                             "u_surface_error": abs(u_s - u_s_exact) / scale,
@@ -222,6 +235,7 @@ def build(p):
                             "surface_gradT_over_dT_L": gT_mean / (p.dT / L),
                             "layer_particles_over_columns": layer_count / (p.L_over_dx * ny),
                             "force_per_area_over_tau": force_share,
+                            "column_height_change": 2.0 * mean_z / H - 1.0,
                             "g": g, "dx": dx,
                             "profile_z": [float(v) for v in prof[:, 1]],
                             "profile_u": [float(v) for v in prof[:, 2]],

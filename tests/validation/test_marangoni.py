@@ -149,30 +149,30 @@ def test_normalised_delta_on_a_lattice():
 
 
 def test_heated_cavity(tmp_path):
-    """The cavity at L/dx = 24 (H = 3 dx, 8 periodic layers; 777 steps, about a minute of CPU
-    on one core) to t = 0.016 s, three decay times of the slowest viscous mode (5e-3 s), the
-    profile averaged over the last third: the y-averaged u_x at x = L/2 against Eq. 6.74.
-    Measured with the normalised delta_s and the earlier pressure solver (BoomerAMG with
-    hybrid Gauss-Seidel sweeps): mean error 0.049 of u_max (layers weighted by their particle
-    counts; 0.050 unweighted), the surface layer 0.037 of u_max off Eq. 6.74 at its height.
-    The surface speed spreads by 10 % of u_max between the samples (a sloshing wave), and the
-    wave's phase at the samples moves with any change of numerics: four settings of the
-    pressure solver at the same rtol (hybrid Gauss-Seidel or Jacobi sweeps, PETSc's
-    preconditioned or true residual norm) gave 0.048-0.067 for the profile and 0.021-0.122 for
-    the surface layer (the defaults now: 0.067 and 0.122).  Bounds 0.09 and 0.2: above that
-    spread, below the errors without the force, 0.28 and 0.4 (u = 0), and with the force's
-    sign reversed, 0.56 and 0.8.  The force per area over the centre half is
-    0.92 of tau = sigma_T Delta T/L (the surface gradient is 0.96 of Delta T/L); with delta_s =
-    1/dx it was 0.85-0.88, the one-layer set holding 0.68-0.77 particles per column (it does not
-    stay one per column once the surface layer slides over the next).  At this depth of three
-    layers the Shepard set S <= 0.95 is only 1.15 layers per column: the one-layer criterion is
-    tested on the lattice above."""
+    """The cavity at L/dx = 40 (H = 5 dx, 8 periodic layers; 942 steps, about two minutes on one
+    core) to t = 0.015 s, three decay times of the slowest viscous mode (5e-3 s), the profile
+    averaged over the last third: the y-averaged u_x at x = L/2 against Eq. 6.74, with the
+    case's free-surface threshold 0.99 (docs/marangoni.md, "The free-surface threshold").
+    Measured: mean error 0.0365 of u_max (layers weighted by their particle counts), the
+    surface layer 0.055 off Eq. 6.74 at its height, its speed spreading by 0.019 of u_max
+    between samples, the column's mean height 0.13 % under H/2, the force per area over the
+    centre half 0.975 of tau = sigma_T Delta T/L.  With the thesis's threshold 0.95 the same run
+    gives 0.066, a spread of 0.10 (a sloshing surface) and a column swollen by 2.6 %: the bounds
+    on the profile (0.05), the spread (0.05) and the height (1 %) tell the two apart; 0.999
+    gave 0.034 and -0.5 %.  Without the force the errors are about 0.3 (u = 0), with its sign
+    reversed about 0.6.  The cone layer Omega^v holds 1.26 particles per column here (1.0-1.29
+    over L/dx = 24-80 with this threshold; 0.73-0.97 with 0.95, where the surface layer rides
+    higher and flatter): the bound 1.4 keeps it one layer (two would be 2).  At L/dx = 24
+    (H = 3 dx, every particle within a kernel of the surface or the wall) the threshold 0.99
+    gives 0.088 against 0.053 with 0.95: too shallow to test the profile."""
     s = run_case(CAVITY, MPI.COMM_SELF, out=str(tmp_path / "cavity"),
-                 sets={"L_over_dx": 24.0, "ny": 8, "end_time": 0.016})
+                 sets={"L_over_dx": 40.0, "ny": 8, "end_time": 0.015})
     m, e = s["metrics"], s["errors"]
     assert m["u_surface"] < 0                        # towards the cold wall (sigma_T < 0)
-    assert e["u_x_profile"] < 0.09
-    assert e["u_surface"] < 0.2
-    assert m["layer_particles_over_columns"] <= 1.0  # one layer
+    assert e["u_x_profile"] < 0.05
+    assert e["u_surface"] < 0.15
+    assert m["u_surface_std_over_u_max"] < 0.05      # no sloshing surface
+    assert abs(m["column_height_change"]) < 0.01     # the column neither swells nor sinks
+    assert m["layer_particles_over_columns"] <= 1.4  # one layer
     assert 0.88 < m["force_per_area_over_tau"] < 1.02
     assert abs(m["surface_gradT_over_dT_L"] - 1) < 0.1
