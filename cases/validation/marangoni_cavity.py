@@ -46,8 +46,8 @@ at h = 2 dx the second layer of a flat surface has S = 0.933, and with 0.95 its 
 gather under the threshold, the column swells by 2.6 % and the error grows with resolution.
 Also reported: ``column_height_change``, twice the liquid's mean height over H, less 1.
 Measured (2-core VM, two to three runs at a time, one rank each, ny = 8, to 0.015 s,
-docs/marangoni.md): L/dx = 24 / 40 / 80 give 8.8 / 3.7 / 1.7 % in 57 / 188 / 880 s
-(thesis 1.5 % at 80); with 0.95 they give 5.3 / 6.6 / 7.4 %.
+docs/marangoni.md): L/dx = 24 / 40 / 80 / 120 give 8.8 / 3.7 / 1.7 / 1.5 % in 57 / 188 / 880 /
+3,625 s (thesis 1.5 % at 80); with 0.95 they give 5.3 / 6.6 / 7.4 % at 24 / 40 / 80.
 
     python -m parsph cases/validation/marangoni_cavity.py --set L_over_dx=40 --out /tmp/marangoni_40
     python -m parsph study cases/validation/marangoni_cavity.py
