@@ -160,9 +160,10 @@ def test_heated_cavity(tmp_path):
     gives 0.066, a spread of 0.10 (a sloshing surface) and a column swollen by 2.6 %: the bounds
     on the profile (0.05), the spread (0.05) and the height (1 %) tell the two apart; 0.999
     gave 0.034 and -0.5 %.  Without the force the errors are about 0.3 (u = 0), with its sign
-    reversed about 0.6.  The cone layer Omega^v holds 1.26 particles per column here (1.0-1.29
-    over L/dx = 24-80 with this threshold; 0.73-0.97 with 0.95, where the surface layer rides
-    higher and flatter): the bound 1.4 keeps it one layer (two would be 2).  At L/dx = 24
+    reversed about 0.6.  The cone layer Omega^v holds 1.26 particles per column here (1.09-1.31
+    over L/dx = 24-120 with this threshold, 1.36 with 0.999 at 80; 0.73-0.97 with 0.95, where
+    the swollen column's top layer rides higher): the bound 1.4 keeps it one layer (two would
+    be 2).  At L/dx = 24
     (H = 3 dx, every particle within a kernel of the surface or the wall) the threshold 0.99
     gives 0.088 against 0.053 with 0.95: too shallow to test the profile."""
     s = run_case(CAVITY, MPI.COMM_SELF, out=str(tmp_path / "cavity"),
