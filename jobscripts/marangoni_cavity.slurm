@@ -2,7 +2,7 @@
 # The heated cavity of thesis Sec. 6.2.3.6 (cases/validation/marangoni_cavity.py) at the
 # thesis's finer resolutions, L/dx = 160, 320 and 640 (Fig. 6.23: 1.5 % at 80 down to 0.15 % at
 # 640), with the case's free-surface threshold 0.99 (docs/marangoni.md).  Measured on the VM:
-# 1.7 % at L/dx = 80 and 1.5 % at 120.  Modelled on jobscripts/parsph.slurm (see it and
+# 1.7 % at L/dx = 80, 1.5 % at 120 and 1.3 % at 160 (two ranks, 2,947 s to 0.012 s).  Modelled on jobscripts/parsph.slurm (see it and
 # jobscripts/README.md for checkpoints, SIGTERM, requeueing).
 #
 #     LDX=160 sbatch jobscripts/marangoni_cavity.slurm
