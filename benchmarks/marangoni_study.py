@@ -10,6 +10,7 @@ series (the free-surface threshold and Fr of the runs).
 """
 import itertools
 import json
+import os
 import sys
 from pathlib import Path
 
@@ -21,7 +22,13 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 
-THESIS_FR = 6.76e-2    # the case's default (Eq. 6.77); runs at another Fr say so in the legend
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, ROOT)
+from parsph.case import load_module  # noqa: E402
+
+# the case's default Fr (Eq. 6.77, the thesis's); runs at another Fr say so in the legend
+THESIS_FR = load_module(os.path.join(ROOT, "cases", "validation",
+                                     "marangoni_cavity.py")).PARAMETERS["Fr"]
 
 
 def threshold(s):

@@ -223,8 +223,7 @@ def build(p):
         force_share = run.sum(np.sum(fx[mid])) * p.rho * dx ** 3 / (0.5 * L * W * tau)
         # the liquid's mean height against H/2, that of the initial lattice (and of any
         # column of depth H): how much the column has swollen (> 0) or sunk
-        xl = run.x("liquid")
-        mean_z = run.sum(np.sum(xl[:, 2])) / max(run.sum(len(xl)), 1)
+        mean_z = run.sum(np.sum(x[:, 2])) / max(run.sum(len(x)), 1)
         return {"metrics": {"u_surface": u_s, "u_surface_exact": u_s_exact,
                             "u_max_exact": u_surface_exact,
                             "u_surface_error": abs(u_s - u_s_exact) / scale,

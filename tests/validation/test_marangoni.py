@@ -163,9 +163,8 @@ def test_heated_cavity(tmp_path):
     reversed about 0.6.  The cone layer Omega^v holds 1.26 particles per column here (1.09-1.31
     over L/dx = 24-120 with this threshold, 1.36 with 0.999 at 80; 0.73-0.97 with 0.95, where
     the swollen column's top layer rides higher): the bound 1.4 keeps it one layer (two would
-    be 2).  At L/dx = 24
-    (H = 3 dx, every particle within a kernel of the surface or the wall) the threshold 0.99
-    gives 0.088 against 0.053 with 0.95: too shallow to test the profile."""
+    be 2).  At L/dx = 24 (H = 3 dx, every particle within a kernel of the surface or the wall)
+    the threshold 0.99 gives 0.088 against 0.053 with 0.95: too shallow to test the profile."""
     s = run_case(CAVITY, MPI.COMM_SELF, out=str(tmp_path / "cavity"),
                  sets={"L_over_dx": 40.0, "ny": 8, "end_time": 0.015})
     m, e = s["metrics"], s["errors"]
