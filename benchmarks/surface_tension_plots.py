@@ -11,6 +11,8 @@ into ``--out`` (default docs/figures):
 * ``plateau_rayleigh.png``: the smallest and largest filament radius against t/t_c;
 * ``relaxation.png``: farthest particle over r_eq and kinetic energy against time (cube,
   coalescence);
+* with ``--held-name FILE``: the CSF Laplace drops' core pressure against time, with and
+  without ``free_surface_hysteresis``;
 
 and prints one markdown table per case (resolution, particles, steps, wall time, steal,
 errors, key metrics).
@@ -69,6 +71,9 @@ def table(rows, keys):
                            if k in ("method", "resolution", "L_over_dx", "r0_over_dx", "psi",
                                     "drops", "contact_angle", "shifting", "viscosity")
                            and v is not None)
+        run_control = {k: v for k, v in sorted(settings(s).items())
+                       if k in ("free_surface_hysteresis", "csf_delta", "csf_force")}
+        params = ", ".join([params] + [f"{k}={v}" for k, v in run_control.items()])
         vals = []
         for k in keys:
             v = s.get("errors", {}).get(k, s.get("metrics", {}).get(k))
@@ -119,6 +124,43 @@ def plot_laplace(rows, out, name="laplace_error.png"):
         ax.set_yscale("log")
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, name), dpi=110)
+
+
+def held_margin(s):
+    """The run's ``free_surface_hysteresis`` (0 where it was not set)."""
+    v = s.get("parameters", {}).get("free_surface_hysteresis")
+    return float(settings(s).get("free_surface_hysteresis", 0.0) if v is None else v)
+
+
+def plot_held(rows, out, name):
+    """The CSF drops' core pressure samples against time, one panel per resolution, with and
+    without the free-surface rows' margin (docs/surface_tension.md, "The free-surface rows
+    chatter"); dashed: the mean over the averaged samples (the last fifth, without those after
+    a shortened step), dotted: 2 sigma / r0."""
+    sel = [s for s in rows if s["case"].endswith("csf") and s["_monitor"]]
+    res = sorted({s["parameters"]["resolution"] for s in sel})
+    if not res:
+        return
+    fig, axes = plt.subplots(1, len(res), figsize=(4.5 * len(res), 3.8), squeeze=False)
+    for ax, r in zip(axes[0], res):
+        for k, s in enumerate(sorted((s for s in sel if s["parameters"]["resolution"] == r),
+                                     key=held_margin)):
+            d = held_margin(s)
+            m = [row for row in s["_monitor"] if row["time"] > 0]
+            t = 1e3 * np.array([row["time"] for row in m])
+            ax.plot(t, [row["p_core"] for row in m], "-", color=f"C{k}", lw=0.8,
+                    label=f"delta = {d:g}: {s['metrics']['p_core_Pa']:.2f} Pa, "
+                          f"spread {100 * core_spread(s):.1f} %")
+            ax.axhline(s["metrics"]["p_core_Pa"], color=f"C{k}", ls="--", lw=0.8)
+        dp = 2 * sel[0]["parameters"]["sigma"] / sel[0]["parameters"]["r0"]
+        ax.axhline(dp, color="k", ls=":", lw=1.0)
+        ax.set_title(f"CSF Laplace drop, r0/dx = {r:g}")
+        ax.set_xlabel("t [ms]")
+        ax.set_ylabel("core pressure [Pa]")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(os.path.join(out, name), dpi=110)
 
@@ -189,6 +231,10 @@ def main(argv=None):
     ap.add_argument("--laplace-name", default="laplace_error.png",
                     help="file name of the Laplace-jump plot (laplace_error_csf.png for the CSF "
                          "runs alone)")
+    ap.add_argument("--held-name", default=None,
+                    help="also draw the CSF Laplace drops' core pressure against time with and "
+                         "without free_surface_hysteresis into this file "
+                         "(laplace_held_rows.png)")
     args = ap.parse_args(argv)
     rows = runs(args.roots)
     os.makedirs(args.out, exist_ok=True)
@@ -215,6 +261,8 @@ def main(argv=None):
         print(table(sel, keys.get(name, list(sel[0].get("errors", {})))))
     if "laplace_drop" in groups:
         plot_laplace(groups["laplace_drop"], args.out, args.laplace_name)
+        if args.held_name:
+            plot_held(groups["laplace_drop"], args.out, args.held_name)
     if "drop_oscillation" in groups:
         plot_oscillation(groups["drop_oscillation"], args.out)
     if "plateau_rayleigh" in groups:

@@ -237,7 +237,10 @@ class Scene:
     False: per particle as in Eq. 6.16; also for ``csf_force="boundary"``),
     ``csf_force`` ("body": the CSF force of Eq. 6.28 on the particles with a kept normal, as the
     thesis; "boundary": its normal part as the free-surface rows' p_o, see
-    :class:`parsph.physics.surface_tension.CSF`).
+    :class:`parsph.physics.surface_tension.CSF`), ``csf_delta`` (the body force's delta
+    function of Eq. 6.26: "smoothed", the length of the smoothed normal of Eq. 6.5, the
+    default; "raw": the length of the raw normal of Eq. 6.4, a probe, not the default, see
+    docs/surface_tension.md).
     Time series: ``monitor`` (None, or a function ``(run) -> {name: number}`` evaluated on every
     rank after a step, as a case's ``report``; its rows go to ``<out>/monitor_steps.csv`` and
     to ``run.monitor`` in the report, each with ``step``, ``time`` and ``dt``, the step just
@@ -257,8 +260,8 @@ class Scene:
                    "laser_optics", "ray_seed", "ray_radius", "laser_shepard", "laser_mesh_radius",
                    "normal_threshold", "contact_angle", "contact_angle_solid", "monitor_every",
                    "pairwise_range", "marangoni_layer", "marangoni_delta", "shepard_scaling",
-                   "laplace_smoothing", "csf_force", "concave_guard", "nonwetting_normals",
-                   "solid_normals", "energy_budget")
+                   "laplace_smoothing", "csf_force", "csf_delta", "concave_guard",
+                   "nonwetting_normals", "solid_normals", "energy_budget")
 
     def __init__(self, name, *, physics, dx, end_time, h_over_dx=1.2, cfl=0.25, dim=3,
                  domain=None, periodic=(), max_steps=None, output_every=None, output_fields=None,
@@ -277,7 +280,8 @@ class Scene:
                  normal_threshold=0.1, contact_angle=None, contact_angle_solid=None,
                  pairwise_range=2.0, marangoni_layer=None, marangoni_delta="normalised",
                  shepard_scaling=None, laplace_smoothing=True, csf_force="body",
-                 concave_guard=False, nonwetting_normals="liquid", solid_normals="smoothed",
+                 csf_delta="smoothed", concave_guard=False, nonwetting_normals="liquid",
+                 solid_normals="smoothed",
                  monitor=None, monitor_every=0.0, description=""):
         self.name = str(name)
         self.physics = list(physics)
@@ -338,6 +342,7 @@ class Scene:
         self.shepard_scaling = shepard_scaling
         self.laplace_smoothing = laplace_smoothing
         self.csf_force = csf_force
+        self.csf_delta = csf_delta
         self.concave_guard = concave_guard
         self.nonwetting_normals = nonwetting_normals
         self.solid_normals = solid_normals

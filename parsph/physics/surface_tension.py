@@ -333,13 +333,23 @@ class CSF(_Interface):
     and cannot be concave, and a negative curvature there is taken as 0.  At the rim of a thin
     wetting film (15 degrees at r0/dx = 6-8) the curvature of such sparse particles came out
     concave, and Eq. 6.28, with its 1 + 1/S of up to 6 there, pushed them off the film
-    (docs/wetting.md, "Table 6.1's angles")."""
+    (docs/wetting.md, "Table 6.1's angles").
+
+    ``csf_delta`` (scene, body force only): the delta function delta_s = |n_a| of Eq. 6.26,
+    "the normal vector of a particle before normalization".  ``"smoothed"`` (the default) reads
+    it as the smoothed normal n~ of Eq. 6.5 before Eq. 6.6 normalises it; ``"raw"`` as the raw
+    normal of Eq. 6.4 (with wetting and ``nonwetting_normals="all"``, Eq. 6.31's).  On a flat
+    face at a fixed curvature the raw one gives the jump 2 sigma kappa (20.0-20.7 Pa against
+    20) and the smoothed one 70 % of it, but the raw one over-pressures a drop (83-56 % at
+    r0/dx = 8-15) and lets its surface particles pair up (docs/surface_tension.md, "The delta
+    function of Eq. 6.26").  A probe, not the default."""
 
     name = "csf"
     material_properties = ("sigma",)
     fields = dict(NORMAL_FIELDS)
     output = ("curvature", "n_hat")
     FORCES = ("body", "boundary")
+    DELTAS = ("smoothed", "raw")
 
     def __init__(self, scene):
         super().__init__(scene)
@@ -349,6 +359,10 @@ class CSF(_Interface):
             raise InputError("csf_force", "'body' (Eq. 6.28 on the particles with a kept "
                              "normal, the thesis) or 'boundary' (its normal part as the "
                              "free-surface rows' p_o)", repr(self.force))
+        self.delta = getattr(scene, "csf_delta", "smoothed")
+        if self.delta not in self.DELTAS:
+            raise InputError("csf_delta", "'smoothed' (|n~| of Eq. 6.5 as the delta function of "
+                             "Eq. 6.26) or 'raw' (|n| of Eq. 6.4)", repr(self.delta))
         guard = getattr(scene, "concave_guard", False)
         if not isinstance(guard, (bool, np.bool_)):
             raise InputError("concave_guard", "True or False", repr(guard))
@@ -396,7 +410,11 @@ class CSF(_Interface):
             return
         f = np.zeros(n)
         rho = p.owned("rho")
-        f[kept] = -scale[kept] * sig[kept] / rho[kept] * kappa[kept] * nmag[:n][kept]
+        if self.delta == "raw":       # |n| of the unsmoothed normal (6.4 or 6.31) in n_raw
+            delta = np.linalg.norm(p["n_raw"][:n], axis=1)
+        else:
+            delta = nmag[:n]
+        f[kept] = -scale[kept] * sig[kept] / rho[kept] * kappa[kept] * delta[kept]  # (6.26)
         acc += f[:, None] * nhat[:n]                                                  # (6.28)
         self._record(ctx, t0, kept.sum(), kept.sum())
 

@@ -22,7 +22,10 @@ holds since its case shifts the particles along the surface (measured 0.83 dx at
 0.52 without shifting).  The CSF cube with the thesis's body force still clumps
 (docs/validation.md): that check is an expected failure (strict: it reports when a fix makes
 it pass); with CSF's normal force as the free-surface rows' p_o (``csf_force="boundary"``) it
-holds (measured 0.86 dx at 0.01 s, against 0.65 with the body force).
+holds (measured 0.86 dx at 0.01 s, against 0.65 with the body force).  The cube and the two
+drops also run with the free-surface rows' margin (``free_surface_hysteresis=0.02``, off by
+default): measured Young-Laplace cube 0.85 dx, CSF cube 0.62 dx (still clumps), coalescence
+0.78 dx with its farthest particle at 1.05 r_eq.
 """
 import csv
 import math
@@ -51,25 +54,35 @@ def sound(s, out):
     assert all(np.isfinite(v) for v in m.values()), m
 
 
-@pytest.fixture(scope="module", params=["young_laplace", "csf", "csf_boundary", "csf_stress"])
+@pytest.fixture(scope="module", params=["young_laplace", "csf", "csf_boundary", "csf_stress",
+                                        "csf_held", "young_laplace_held"])
 def cube(request, tmp_path_factory):
     """csf_stress: CSF with the viscous stress divergence (``viscosity="stress"``), whose
-    corrected gradient is least supported at the corners."""
+    corrected gradient is least supported at the corners; *_held: with the free-surface rows'
+    margin ``free_surface_hysteresis=0.02`` (docs/flow.md), which keeps p_o on the corners'
+    rows while their S is within 0.02 of the threshold."""
     out = tmp_path_factory.mktemp("cube_" + request.param)
     sets = {"resolution": 8, "method": request.param, "end_time": 0.01}
     if request.param == "csf_boundary":
         sets.update(method="csf", csf_force="boundary")
     if request.param == "csf_stress":
         sets.update(method="csf", viscosity="stress")
+    if request.param.endswith("_held"):
+        sets.update(method=request.param[:-5], free_surface_hysteresis=0.02)
     s = run_case(CUBE, MPI.COMM_SELF, out=str(out), sets=sets)
     return s, out
 
 
-@pytest.fixture(scope="module")
-def coalescence(tmp_path_factory):
-    out = tmp_path_factory.mktemp("coalescence")
-    s = run_case(CUBE, MPI.COMM_SELF, out=str(out), sets={"drops": 2, "resolution": 5,
-                                                         "end_time": 0.02})
+@pytest.fixture(scope="module", params=["young_laplace", "young_laplace_held"])
+def coalescence(request, tmp_path_factory):
+    """young_laplace_held: with ``free_surface_hysteresis=0.02``: the two surfaces that meet
+    in the neck must stop being free-surface rows once they are inside the merged drop (the
+    margin is well under the gap between the threshold and the bulk's S, docs/flow.md)."""
+    out = tmp_path_factory.mktemp("coalescence_" + request.param)
+    sets = {"drops": 2, "resolution": 5, "end_time": 0.02}
+    if request.param.endswith("_held"):
+        sets["free_surface_hysteresis"] = 0.02
+    s = run_case(CUBE, MPI.COMM_SELF, out=str(out), sets=sets)
     return s, out
 
 
@@ -93,9 +106,9 @@ def test_cube_relaxes_without_blowing_up(cube):
 
 def test_cube_keeps_its_volume(cube, request):
     spacing = cube[0]["metrics"]["spacing_mean_over_dx"]
-    if request.node.callspec.params["cube"] in ("csf", "csf_stress"):
+    if request.node.callspec.params["cube"] in ("csf", "csf_stress", "csf_held"):
         # strict expected failure: a CSF cube that stops clumping fails here, to be promoted
-        # (measured 0.65 dx with 4.38, 0.60 with the stress divergence)
+        # (measured 0.65 dx with 4.38, 0.60 with the stress divergence, 0.62 with held rows)
         assert spacing <= 0.7, "the CSF cube no longer clumps: make this check a plain one"
         pytest.xfail("CSF: free-surface layers clump (docs/validation.md)")
     assert spacing > 0.7, spacing

@@ -3,6 +3,8 @@
 The curvature tests take a sphere cut from the cubic lattice (the initial state of every drop
 case) and compare the mean curvature of its outer particle layers with 1/R.
 """
+import csv
+
 import numpy as np
 import pytest
 from mpi4py import MPI
@@ -113,6 +115,7 @@ def test_tangent_trace_of_a_known_tensor():
     ({"sigma": -0.01}, "sigma"),
     ({"method": "both"}, "method"),
     ({"method": "csf", "csf_force": "both"}, "csf_force"),
+    ({"method": "csf", "csf_delta": "normalised"}, "csf_delta"),
     ({"shepard_scaling": "round"}, "shepard_scaling"),
     ({"shepard_scaling": 1}, "shepard_scaling"),
     ({"method": "csf", "concave_guard": "yes"}, "concave_guard"),
@@ -218,6 +221,71 @@ def test_csf_as_a_boundary_pressure_balances_a_drop_at_rest(tmp_path):
     for scaling in (True, False):
         assert speeds["body", scaling] > 2e-3, speeds
         assert speeds["boundary", scaling] < 1.2e-3, speeds
+
+
+@pytest.fixture
+def flat_slab(monkeypatch):
+    """benchmarks/csf_flat_slab.py's periodic slab (16 layers, CSF at the fixed mean curvature
+    kappa0 = 1/mm, 2 sigma kappa0 = 20 Pa), on the exact lattice (no jitter), with its curvature
+    patch applied through ``monkeypatch`` so that it ends with the test."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("csf_flat_slab",
+                                                  ROOT / "benchmarks" / "csf_flat_slab.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    original = st.liquid_curvature
+
+    def curvature(x, vol, species, nhat, nmag, tangent, indptr, indices, h, dim, kappa, Sn):
+        original(x, vol, species, nhat, nmag, tangent, indptr, indices, h, dim, kappa, Sn)
+        kappa[:] = mod.KAPPA0
+
+    monkeypatch.setattr(st, "liquid_curvature", curvature)
+    return ROOT / "benchmarks" / "csf_flat_slab.py"
+
+
+def test_csf_delta_function_on_a_flat_face(flat_slab, tmp_path):
+    """Eq. 6.26's delta function on a flat face at a fixed curvature (docs/surface_tension.md,
+    "The delta function of Eq. 6.26"): with the raw normal's length (``csf_delta="raw"``) the
+    slab's mid-plane pressure is the jump 2 sigma kappa0 = 20 Pa, with the smoothed normal's
+    (the default) 70-80 % of it.  On the exact lattice the second layer of both faces changes
+    type at once every 40-50 steps (576 or 288 free-surface rows), and the pressure with it:
+    raw 21.3-22.3 and 17.7-18.6 Pa, smoothed 16.0-16.3 and 13.4-13.7 Pa; averaged over steps
+    10-68 (6 ms) raw 20.9 Pa, smoothed 15.7 Pa (to 12 ms: 20.3 and 13.5 Pa; with the
+    benchmark's jitter 20.0-20.7 and 14.1 Pa).  The bounds, 10 % about 20 Pa and below
+    17.5 Pa, lie between the two readings."""
+    p_mid = {}
+    for delta in ("raw", "smoothed"):
+        out = tmp_path / delta
+        s = run_case(flat_slab, MPI.COMM_SELF, out=str(out),
+                     sets={"csf_delta": delta, "jitter": 0.0, "end_time": 0.006,
+                           "free_surface_hysteresis": 0.02})
+        assert s["status"] == "completed" and s["steps"] > 60
+        with open(out / "monitor_steps.csv", newline="") as f:
+            rows = [r for r in csv.DictReader(f) if int(r["step"]) >= 10]
+        p_mid[delta] = float(np.mean([float(r["p_mid"]) for r in rows]))
+    assert p_mid["raw"] == pytest.approx(20.0, rel=0.10), p_mid
+    assert p_mid["smoothed"] < 17.5, p_mid
+
+
+def test_csf_band_sum_of_a_flat_lattice_face():
+    """benchmarks/csf_band_integral.py: on a flat lattice face at h = 2 dx and epsilon_n =
+    0.3/h the kept normals are the two outer layers (|n~| h = 0.479, 0.301; S^n = 0.620), and
+    the band sum of (1 + 1/S^n)|n~| dx is 1.019 (raw normal 1.265): a balance of Eq. 6.28
+    across the band alone gives about sigma kappa, half the jump (docs/surface_tension.md,
+    "The delta function of Eq. 6.26").  The lattice is exact: the bounds are round-off wide."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("csf_band_integral",
+                                                  ROOT / "benchmarks" / "csf_band_integral.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    depth, sn, m, raw, smoothed_sum, raw_sum, two_sum = mod.band(2.0, 0.3)
+    assert list(depth) == [0.0, 1.0]
+    assert m == pytest.approx([0.479, 0.301], abs=1e-3) and sn == pytest.approx(0.620, abs=1e-3)
+    assert smoothed_sum == pytest.approx(1.019, abs=1e-3)
+    assert raw_sum == pytest.approx(1.265, abs=1e-3)
+    assert two_sum == pytest.approx(0.780, abs=1e-3)
 
 
 def test_pairwise_strength_and_contact_angle():
