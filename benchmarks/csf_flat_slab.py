@@ -56,18 +56,23 @@ def build(p):
     return s
 
 
-def _patch():
-    """Constant curvature for the CSF term; jittered initial positions."""
-    import parsph.physics.surface_tension as st
-    import parsph.scene as sc
-
-    original = st.liquid_curvature
+def fixed_curvature(original):
+    """``original`` (the CSF curvature kernel, ``liquid_curvature``) with its curvature replaced
+    by KAPPA0; S^n and the rest as computed."""
 
     def curvature(x, vol, species, nhat, nmag, tangent, indptr, indices, h, dim, kappa, Sn):
         original(x, vol, species, nhat, nmag, tangent, indptr, indices, h, dim, kappa, Sn)
         kappa[:] = KAPPA0
 
-    st.liquid_curvature = curvature
+    return curvature
+
+
+def _patch():
+    """Constant curvature for the CSF term; jittered initial positions."""
+    import parsph.physics.surface_tension as st
+    import parsph.scene as sc
+
+    st.liquid_curvature = fixed_curvature(st.liquid_curvature)
     generate = sc.Scene.generate
 
     def jittered(self):

@@ -129,9 +129,9 @@ def plot_laplace(rows, out, name="laplace_error.png"):
 
 
 def held_margin(s):
-    """The run's ``free_surface_hysteresis`` (0 where it was not set)."""
-    v = s.get("parameters", {}).get("free_surface_hysteresis")
-    return float(settings(s).get("free_surface_hysteresis", 0.0) if v is None else v)
+    """The run's ``free_surface_hysteresis`` from its command line (0 where it was not set; a
+    scene setting, not a case parameter)."""
+    return float(settings(s).get("free_surface_hysteresis", 0.0))
 
 
 def plot_held(rows, out, name):

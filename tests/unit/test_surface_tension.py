@@ -227,21 +227,14 @@ def test_csf_as_a_boundary_pressure_balances_a_drop_at_rest(tmp_path):
 def flat_slab(monkeypatch):
     """benchmarks/csf_flat_slab.py's periodic slab (16 layers, CSF at the fixed mean curvature
     kappa0 = 1/mm, 2 sigma kappa0 = 20 Pa), on the exact lattice (no jitter), with its curvature
-    patch applied through ``monkeypatch`` so that it ends with the test."""
-    import importlib.util
+    patch (its ``fixed_curvature``) applied through ``monkeypatch`` so that it ends with the
+    test."""
+    from parsph.case import load_module
 
-    spec = importlib.util.spec_from_file_location("csf_flat_slab",
-                                                  ROOT / "benchmarks" / "csf_flat_slab.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    original = st.liquid_curvature
-
-    def curvature(x, vol, species, nhat, nmag, tangent, indptr, indices, h, dim, kappa, Sn):
-        original(x, vol, species, nhat, nmag, tangent, indptr, indices, h, dim, kappa, Sn)
-        kappa[:] = mod.KAPPA0
-
-    monkeypatch.setattr(st, "liquid_curvature", curvature)
-    return ROOT / "benchmarks" / "csf_flat_slab.py"
+    path = ROOT / "benchmarks" / "csf_flat_slab.py"
+    monkeypatch.setattr(st, "liquid_curvature",
+                        load_module(str(path)).fixed_curvature(st.liquid_curvature))
+    return path
 
 
 def test_csf_delta_function_on_a_flat_face(flat_slab, tmp_path):
