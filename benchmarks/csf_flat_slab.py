@@ -16,7 +16,6 @@ which a case file cannot do; it is a probe, not a validation case:
     python benchmarks/csf_flat_slab.py OUT [--set free_surface_hysteresis=0.02] [--set cfl=0.1]
 """
 import argparse
-import ast
 import os
 import sys
 
@@ -91,19 +90,12 @@ def main(argv=None):
     ap.add_argument("out")
     ap.add_argument("--set", action="append", default=[], metavar="NAME=VALUE")
     a = ap.parse_args(argv)
-    sets = {}
-    for kv in a.set:
-        k, v = kv.split("=", 1)
-        try:
-            sets[k] = ast.literal_eval(v)
-        except (ValueError, SyntaxError):
-            sets[k] = v
     _patch()
     from mpi4py import MPI
 
     from parsph.api import run_case
 
-    s = run_case(os.path.abspath(__file__), MPI.COMM_SELF, out=a.out, sets=sets)
+    s = run_case(os.path.abspath(__file__), MPI.COMM_SELF, out=a.out, set_texts=a.set)
     mon = np.genfromtxt(os.path.join(a.out, "monitor_steps.csv"), delimiter=",", names=True)
     steps = np.genfromtxt(os.path.join(a.out, "flow_steps.csv"), delimiter=",", names=True)
     for m, r in zip(mon[1:], steps):

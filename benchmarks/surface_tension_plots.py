@@ -5,7 +5,9 @@ Reads the results folders of runs of the Chapter 6 cases (each with ``summary.js
 into ``--out`` (default docs/figures):
 
 * ``laplace_error.png`` (``--laplace-name``): the Laplace-jump error against particles and
-  wall time, YL and CSF, with the thesis's points, the bars the spread of the averaged samples;
+  wall time, and the core pressure against r0/dx, one line per method and variant (the runs'
+  ``--set`` pairs other than resolution and run length), with the thesis's points, the bars
+  the spread of the averaged samples;
 * ``drop_oscillation.png``: the drop's x semi-axis (from its second moment; the half extent
   for runs older than that monitor field) over r0 against t/T, with Eq. 6.60's damped cosine;
 * ``plateau_rayleigh.png``: the smallest and largest filament radius against t/t_c;
@@ -72,7 +74,8 @@ def table(rows, keys):
                                     "drops", "contact_angle", "shifting", "viscosity")
                            and v is not None)
         run_control = {k: v for k, v in sorted(settings(s).items())
-                       if k in ("free_surface_hysteresis", "csf_delta", "csf_force")}
+                       if k in ("free_surface_hysteresis", "csf_delta", "csf_force",
+                                "normal_threshold")}
         params = ", ".join([params] + [f"{k}={v}" for k, v in run_control.items()])
         vals = []
         for k in keys:
@@ -99,31 +102,92 @@ def core_spread(s):
     return float(np.std([r["p_core"] for r in late if r["dt"] >= 0.9 * full])) / dp
 
 
-def plot_laplace(rows, out, name="laplace_error.png"):
-    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
-    for method, marker, colour in (("young_laplace", "o", "C0"), ("csf", "s", "C1")):
-        sel = sorted([s for s in rows if s["case"].endswith(method)], key=lambda s: s["particles"])
-        if not sel:
+# --set names that pick a resolution or the length of a run, not a variant of the model
+_NOT_A_VARIANT = {"method", "resolution", "end_time", "samples", "checkpoint_wall",
+                  "checkpoint_every"}
+LAPLACE_CASE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "cases",
+                            "validation", "laplace_drop.py")
+
+
+def variant(s):
+    """A Laplace-drop run's settings that differ from the case's defaults for its method and
+    resolution (from its ``--set`` pairs), as a label: "" for the defaults.  A parameter set to
+    the value the case would take anyway (``normal_threshold=0.3`` on CSF) and a scene setting
+    set to the scene's default (``free_surface_hysteresis=0``) are not a variant."""
+    import inspect
+    from types import SimpleNamespace
+
+    from parsph import Scene
+    from parsph.case import _convert, load_module
+
+    case = load_module(LAPLACE_CASE)
+    p = s["parameters"]
+    base = dict(case.PARAMETERS, method=p["method"], resolution=p["resolution"])
+    own = case.settings(SimpleNamespace(**p))
+    default = case.settings(SimpleNamespace(**base))
+    scene_defaults = {k: v.default for k, v in inspect.signature(Scene).parameters.items()}
+    out = []
+    for k, text in sorted(settings(s).items()):
+        if k in _NOT_A_VARIANT:
             continue
+        if k in base:   # eta, h_over_dx, normal_threshold: compare what the case makes of them
+            if k in ("eta", "h_over_dx", "normal_threshold"):
+                i = ("eta", "h_over_dx", "normal_threshold").index(k)
+                if own[i] == default[i]:
+                    continue
+            elif p[k] == base[k]:
+                continue
+        elif k in scene_defaults and _convert(k, text, scene_defaults[k]) == scene_defaults[k]:
+            continue
+        out.append(f"{k}={text}")
+    return ", ".join(out)
+
+
+def plot_laplace(rows, out, name="laplace_error.png"):
+    """(a), (b): the error of the Laplace jump against particles and wall time, one line per
+    method and variant, with the thesis's points; (c): the core pressure itself against r0/dx,
+    with 2 sigma / r0, where a variant that shifts the curve shows as a shift."""
+    fig, (a, b, c) = plt.subplots(1, 3, figsize=(15, 4.2))
+    markers = {"young_laplace": "o", "csf": "s"}
+    lines = {}
+    for s in rows:
+        method = "csf" if s["case"].endswith("csf") else "young_laplace"
+        lines.setdefault((method, variant(s)), []).append(s)
+    for k, ((method, var), sel) in enumerate(sorted(lines.items())):
+        sel = sorted(sel, key=lambda s: s["particles"])
+        colour, marker = f"C{k}", markers[method]
         n = [s["particles"] for s in sel]
         e = [100 * s["errors"]["laplace_pressure"] for s in sel]
         w = [s["wall_time_s"] for s in sel]
         # bars: the spread (std) of the averaged samples' core pressure
         bar = [100 * core_spread(s) for s in sel]
+        label = f"parsph {method}" + (f" ({var})" if var else "")
         for ax, xs in ((a, n), (b, w)):
-            ax.errorbar(xs, e, yerr=bar, fmt=marker + "-", color=colour, capsize=3,
-                        label=f"parsph {method}")
+            ax.errorbar(xs, e, yerr=bar, fmt=marker + "-", color=colour, capsize=3, label=label)
+        dp = 2 * sel[0]["parameters"]["sigma"] / sel[0]["parameters"]["r0"]
+        c.errorbar([s["parameters"]["resolution"] for s in sel],
+                   [s["metrics"]["p_core_Pa"] for s in sel],
+                   yerr=[core_spread(s) * dp for s in sel], fmt=marker + "-", color=colour,
+                   capsize=3, label=label)
+    for method in sorted({m for m, _ in lines}):
         tn, te = THESIS_LAPLACE[method]
-        a.loglog(tn, [100 * v for v in te], marker + "--", color=colour, mfc="none",
+        a.loglog(tn, [100 * v for v in te], markers[method] + "--", color="k", mfc="none",
                  label=f"thesis {method}")
+    if lines:
+        first = next(iter(lines.values()))[0]["parameters"]
+        c.axhline(2 * first["sigma"] / first["r0"], color="k", ls=":", lw=1.0,
+                  label="2 sigma / r0 (Eq. 6.2)")
     a.set_xlabel("particles")
     a.set_ylabel("error of the Laplace jump [%] (bars: sample spread)")
     b.set_xlabel("wall time, one rank [s]")
+    c.set_xlabel("r0 / dx")
+    c.set_ylabel("core pressure [Pa] (bars: sample spread)")
     for ax in (a, b):
         ax.set_xscale("log")
         ax.set_yscale("log")
+    for ax in (a, b, c):
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=8)
+        ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(os.path.join(out, name), dpi=110)
 

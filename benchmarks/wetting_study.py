@@ -12,6 +12,7 @@ marked with its r0/dx.  ``--fig PATH`` writes the figure there instead.
 
     .venv/bin/python benchmarks/wetting_study.py "60=/tmp/wetting_a60_6" "120=/tmp/wetting_a120_6"
 """
+import argparse
 import csv
 import glob
 import json
@@ -94,10 +95,23 @@ def main(args, fig_path):
 
 
 if __name__ == "__main__":
-    argv = sys.argv[1:]
-    out = os.path.join(HERE, "..", "docs", "figures", "wetting_sessile.png")
-    if "--fig" in argv:
-        i = argv.index("--fig")
-        out = argv[i + 1]
-        del argv[i:i + 2]
-    main(argv, out)
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("runs", nargs="*", metavar="LABEL=RESULTS_DIR",
+                    help="a finished run of cases/validation/sessile_drop.py; a LABEL that "
+                         "starts with - goes into the table only")
+    ap.add_argument("--fig", default=os.path.join(HERE, "..", "docs", "figures",
+                                                  "wetting_sessile.png"),
+                    help="where to write the figure (default docs/figures/wetting_sessile.png)")
+    a, extra = ap.parse_known_args()
+    # a table-only "-LABEL=DIR" reads to argparse as an unknown option: it is a run
+    runs = a.runs + [r for r in extra if r.startswith("-") and "=" in r]
+    bad = [r for r in extra if r not in runs] + [r for r in runs if "=" not in r]
+    if bad:
+        ap.error(f"expected LABEL=RESULTS_DIR, got {bad[0]!r}")
+    if not runs:
+        ap.error("no runs given")
+    missing = [r for r in runs if not os.path.exists(os.path.join(r.split("=", 1)[1],
+                                                                  "summary.json"))]
+    if missing:
+        ap.error(f"no summary.json in the results folder of {missing[0]!r}")
+    main(runs, a.fig)

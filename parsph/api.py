@@ -14,10 +14,10 @@ from types import SimpleNamespace
 from .errors import InputError, SimulationError
 
 
-def _args(case, out, sets, end_time, max_steps, restart, quiet):
-    return SimpleNamespace(case=str(case), out=out, set=[f"{k}={v!r}" for k, v in (sets or {}).items()],
-                           end_time=end_time, max_steps=max_steps, restart=restart, quiet=quiet,
-                           ranks=None)
+def _args(case, out, sets, end_time, max_steps, restart, quiet, set_texts=()):
+    items = [f"{k}={v!r}" for k, v in (sets or {}).items()] + list(set_texts or ())
+    return SimpleNamespace(case=str(case), out=out, set=items, end_time=end_time,
+                           max_steps=max_steps, restart=restart, quiet=quiet, ranks=None)
 
 
 def prepare_case(case, comm=None, sets=None, end_time=None, max_steps=None, restart=None):
@@ -34,13 +34,16 @@ def prepare_case(case, comm=None, sets=None, end_time=None, max_steps=None, rest
 
 
 def run_case(case, comm=None, out=None, sets=None, end_time=None, max_steps=None, restart=None,
-             quiet=True):
+             quiet=True, set_texts=None):
+    """Run ``case``; ``sets`` maps names to Python values, ``set_texts`` is a list of
+    ``NAME=VALUE`` texts read as the command line's ``--set`` reads them (for drivers that
+    pass their own command line on)."""
     from mpi4py import MPI
 
     from .__main__ import _prepare, run_prepared
 
     comm = comm or MPI.COMM_WORLD
-    args = _args(case, out, sets, end_time, max_steps, restart, quiet)
+    args = _args(case, out, sets, end_time, max_steps, restart, quiet, set_texts)
     prep, err = _prepare(args, comm)
     if err:
         raise InputError.from_message(err)

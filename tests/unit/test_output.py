@@ -57,3 +57,22 @@ def test_land_never_leaves_a_sliver_of_a_step():
         steps.append(dt)
         t += dt
     assert np.allclose(steps, [0.3, 0.3, 0.2, 0.2]) and abs(t - 1.0) < 1e-15
+
+
+def test_run_case_reads_set_texts_as_the_command_line(tmp_path):
+    """``set_texts`` (a driver's own ``--set`` list, benchmarks/csf_flat_slab.py) is converted
+    as the command line converts it: a float from its text, a scene setting from its text, and
+    a value of the wrong type stops the run before the first step."""
+    import pytest
+
+    from parsph import InputError
+
+    s = run_case(HEAT_CUBE, MPI.COMM_SELF, out=str(tmp_path / "a"),
+                 set_texts=["dx=0.125", "output_every=0.015"])
+    t = run_case(HEAT_CUBE, MPI.COMM_SELF, out=str(tmp_path / "b"),
+                 sets={"dx": 0.125, "output_every": 0.015})
+    assert s["dx"] == t["dx"] == 0.125 and s["particles"] == t["particles"]
+    assert s["steps"] == t["steps"] and s["metrics"] == t["metrics"]
+    assert len(list((tmp_path / "a").glob("particles_*.h5"))) == 3   # t = 0, 0.015, 0.03
+    with pytest.raises(InputError, match="dx"):
+        run_case(HEAT_CUBE, MPI.COMM_SELF, out=str(tmp_path / "c"), set_texts=["dx=fine"])

@@ -422,3 +422,40 @@ def test_interface_terms_have_their_own_timer(tmp_path):
     yl = t["young_laplace"]
     assert yl["calls"] == 3 and yl["seconds"] >= s["terms"]["young_laplace"]["time_s"] > 0
     assert 0 < t["flow"]["own_seconds"] <= t["flow"]["seconds"] - yl["seconds"] + 1e-9
+
+
+def test_laplace_plot_groups_runs_by_their_variant():
+    """benchmarks/surface_tension_plots.py draws one line per method and variant: a ``--set``
+    that picks the resolution or run length, or sets what the case or scene takes anyway
+    (normal_threshold=0.3 on CSF, 0.15 on YL at r0/dx = 10, free_surface_hysteresis=0), is no
+    variant; a threshold or margin the case would not take is."""
+    import importlib.util
+
+    from parsph.case import load_module
+
+    spec = importlib.util.spec_from_file_location(
+        "surface_tension_plots", ROOT / "benchmarks" / "surface_tension_plots.py")
+    plots = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(plots)
+    case = load_module(str(ROOT / "cases" / "validation" / "laplace_drop.py"))
+
+    def run(method, resolution, *sets):
+        params = dict(case.PARAMETERS, method=method, resolution=resolution)
+        for item in sets:
+            k, v = item.split("=", 1)
+            if k in params:
+                params[k] = float(v)
+        cmd = ["python -m parsph", "laplace_drop.py"]
+        for item in (f"method={method}", f"resolution={resolution}") + sets:
+            cmd += ["--set", item]
+        return {"parameters": params, "command": cmd + ["--out", "x"]}
+
+    assert plots.variant(run("csf", 12.0, "normal_threshold=0.3", "end_time=0.3")) == ""
+    assert plots.variant(run("csf", 8.0, "free_surface_hysteresis=0.0")) == ""
+    assert plots.variant(run("young_laplace", 10.0, "normal_threshold=0.15")) == ""
+    assert plots.variant(run("csf", 12.0, "normal_threshold=0.1")) == "normal_threshold=0.1"
+    assert plots.variant(run("young_laplace", 20.0, "normal_threshold=0.15")) == \
+        "normal_threshold=0.15"                     # the case takes 0.1/h above r0/dx = 13.3
+    assert plots.variant(run("csf", 15.0, "free_surface_hysteresis=0.02", "samples=200")) == \
+        "free_surface_hysteresis=0.02"
+    assert plots.variant(run("csf", 10.0, "csf_delta=raw")) == "csf_delta=raw"
