@@ -169,10 +169,11 @@ def plot_laplace(rows, out, name="laplace_error.png"):
                    [s["metrics"]["p_core_Pa"] for s in sel],
                    yerr=[core_spread(s) * dp for s in sel], fmt=marker + "-", color=colour,
                    capsize=3, label=label)
+    thesis = []
     for method in sorted({m for m, _ in lines}):
         tn, te = THESIS_LAPLACE[method]
-        a.loglog(tn, [100 * v for v in te], markers[method] + "--", color="k", mfc="none",
-                 label=f"thesis {method}")
+        thesis += a.loglog(tn, [100 * v for v in te], markers[method] + "--", color="k",
+                           mfc="none", label=f"thesis {method}")
     if lines:
         first = next(iter(lines.values()))[0]["parameters"]
         c.axhline(2 * first["sigma"] / first["r0"], color="k", ls=":", lw=1.0,
@@ -187,7 +188,8 @@ def plot_laplace(rows, out, name="laplace_error.png"):
         ax.set_yscale("log")
     for ax in (a, b, c):
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=7)
+    a.legend(handles=thesis, fontsize=7)        # the runs' lines: in (c), where they do not
+    c.legend(fontsize=7)                        # cover the points
     fig.tight_layout()
     fig.savefig(os.path.join(out, name), dpi=110)
 

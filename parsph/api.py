@@ -20,6 +20,18 @@ def _args(case, out, sets, end_time, max_steps, restart, quiet, set_texts=()):
                            max_steps=max_steps, restart=restart, quiet=quiet, ranks=None)
 
 
+def _command_line(args, out_dir):
+    """The ``python -m parsph`` arguments that make the same run (summary.json's ``command``)."""
+    argv = [args.case]
+    for item in args.set:
+        argv += ["--set", item]
+    for flag, value in (("--end-time", args.end_time), ("--max-steps", args.max_steps),
+                        ("--restart", args.restart)):
+        if value is not None:
+            argv += [flag, str(value)]
+    return argv + ["--out", out_dir]
+
+
 def prepare_case(case, comm=None, sets=None, end_time=None, max_steps=None, restart=None):
     """The checked scene (:class:`parsph.simulation.Prepared`) of a case file."""
     from mpi4py import MPI
@@ -48,7 +60,7 @@ def run_case(case, comm=None, out=None, sets=None, end_time=None, max_steps=None
     if err:
         raise InputError.from_message(err)
     out_dir = out or os.path.join("results", prep.scene.name)
-    rc = run_prepared(prep, args, comm, [str(case)], out_dir=out_dir)
+    rc = run_prepared(prep, args, comm, _command_line(args, out_dir), out_dir=out_dir)
     if rc == 1:
         raise SimulationError(f"run of {case} failed (see {out_dir}/run.log)")
     if comm.Get_rank() != 0:

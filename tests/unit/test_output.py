@@ -74,5 +74,9 @@ def test_run_case_reads_set_texts_as_the_command_line(tmp_path):
     assert s["dx"] == t["dx"] == 0.125 and s["particles"] == t["particles"]
     assert s["steps"] == t["steps"] and s["metrics"] == t["metrics"]
     assert len(list((tmp_path / "a").glob("particles_*.h5"))) == 3   # t = 0, 0.015, 0.03
+    # summary.json's command is the command line of the same run
+    assert s["command"][2:] == ["--set", "dx=0.125", "--set", "output_every=0.015",
+                                "--out", str(tmp_path / "a")]
+    assert t["command"][2:6] == ["--set", "dx=0.125", "--set", "output_every=0.015"]
     with pytest.raises(InputError, match="dx"):
         run_case(HEAT_CUBE, MPI.COMM_SELF, out=str(tmp_path / "c"), set_texts=["dx=fine"])
