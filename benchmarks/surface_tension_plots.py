@@ -23,6 +23,7 @@ errors, key metrics).
 """
 import argparse
 import csv
+import functools
 import glob
 import json
 import os
@@ -109,33 +110,40 @@ LAPLACE_CASE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "c
                             "validation", "laplace_drop.py")
 
 
+@functools.lru_cache(maxsize=None)
+def _laplace_defaults():
+    """The Laplace case module and the scene's defaults, read once for all runs."""
+    import inspect
+
+    from parsph import Scene
+    from parsph.case import load_module
+
+    return load_module(LAPLACE_CASE), {k: v.default for k, v in
+                                       inspect.signature(Scene).parameters.items()}
+
+
 def variant(s):
     """A Laplace-drop run's settings that differ from the case's defaults for its method and
     resolution (from its ``--set`` pairs), as a label: "" for the defaults.  A parameter set to
     the value the case would take anyway (``normal_threshold=0.3`` on CSF) and a scene setting
     set to the scene's default (``free_surface_hysteresis=0``) are not a variant."""
-    import inspect
     from types import SimpleNamespace
 
-    from parsph import Scene
-    from parsph.case import _convert, load_module
+    from parsph.case import _convert
 
-    case = load_module(LAPLACE_CASE)
+    case, scene_defaults = _laplace_defaults()
     p = s["parameters"]
     base = dict(case.PARAMETERS, method=p["method"], resolution=p["resolution"])
-    own = case.settings(SimpleNamespace(**p))
-    default = case.settings(SimpleNamespace(**base))
-    scene_defaults = {k: v.default for k, v in inspect.signature(Scene).parameters.items()}
+    # eta, h_over_dx, normal_threshold: compare what the case makes of them (None: per method)
+    names = ("eta", "h_over_dx", "normal_threshold")
+    own = dict(zip(names, case.settings(SimpleNamespace(**p))))
+    default = dict(zip(names, case.settings(SimpleNamespace(**base))))
     out = []
     for k, text in sorted(settings(s).items()):
         if k in _NOT_A_VARIANT:
             continue
-        if k in base:   # eta, h_over_dx, normal_threshold: compare what the case makes of them
-            if k in ("eta", "h_over_dx", "normal_threshold"):
-                i = ("eta", "h_over_dx", "normal_threshold").index(k)
-                if own[i] == default[i]:
-                    continue
-            elif p[k] == base[k]:
+        if k in base:
+            if (own[k] == default[k]) if k in names else (p[k] == base[k]):
                 continue
         elif k in scene_defaults and _convert(k, text, scene_defaults[k]) == scene_defaults[k]:
             continue
