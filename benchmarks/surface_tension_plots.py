@@ -7,7 +7,8 @@ into ``--out`` (default docs/figures):
 * ``laplace_error.png`` (``--laplace-name``): the Laplace-jump error against particles and
   wall time, and the core pressure against r0/dx, one line per method and variant (the runs'
   ``--set`` pairs other than resolution and run length), with the thesis's points, the bars
-  the spread of the averaged samples;
+  how well the averaged core pressure is known (the spread of the means of five blocks of the
+  averaged steps);
 * ``drop_oscillation.png``: the drop's x semi-axis (from its second moment; the half extent
   for runs older than that monitor field) over r0 against t/T, with Eq. 6.60's damped cosine;
 * ``plateau_rayleigh.png``: the smallest and largest filament radius against t/t_c;
@@ -89,18 +90,40 @@ def table(rows, keys):
     return "\n".join(lines)
 
 
-def core_spread(s):
-    """The run's ``p_core_sample_std_rel``; for runs made before the case reported it, the
-    same from its monitor: the samples of the last fifth without those after a shortened step
-    (cases/validation/laplace_drop.py), over 2 sigma / r0."""
-    if "p_core_sample_std_rel" in s["metrics"]:
-        return s["metrics"]["p_core_sample_std_rel"]
+def _kept_cores(s):
+    """The core pressures the Laplace case averages, from the run's monitor: the rows of the
+    last fifth without those after a shortened step (cases/validation/laplace_drop.py)."""
     late = [r for r in s["_monitor"] if r["time"] >= 0.8 * s["sim_time"] - 1e-15]
     if not late:
-        return 0.0
+        return []
     full = max(r["dt"] for r in late)
-    dp = 2 * s["parameters"]["sigma"] / s["parameters"]["r0"]
-    return float(np.std([r["p_core"] for r in late if r["dt"] >= 0.9 * full])) / dp
+    return [r["p_core"] for r in late if r["dt"] >= 0.9 * full]
+
+
+def _jump(s):
+    return 2 * s["parameters"]["sigma"] / s["parameters"]["r0"]
+
+
+def core_spread(s):
+    """The run's ``p_core_sample_std_rel`` (how far the core pressure swings between the
+    averaged steps or samples); for runs made before the case reported it, the same from its
+    monitor, over 2 sigma / r0."""
+    if "p_core_sample_std_rel" in s["metrics"]:
+        return s["metrics"]["p_core_sample_std_rel"]
+    cores = _kept_cores(s)
+    return float(np.std(cores)) / _jump(s) if cores else 0.0
+
+
+def mean_spread(s):
+    """How well the run's averaged core pressure is known, over 2 sigma / r0: its
+    ``p_core_blocks_std_rel`` (the spread of the means of five runs of consecutive averaged
+    steps), or the same from its monitor for runs made before the case reported it."""
+    if "p_core_blocks_std_rel" in s["metrics"]:
+        return s["metrics"]["p_core_blocks_std_rel"]
+    cores = _kept_cores(s)
+    if len(cores) < 5:
+        return core_spread(s)
+    return float(np.std([np.mean(b) for b in np.array_split(cores, 5)])) / _jump(s)
 
 
 # --set names that pick a resolution or the length of a run, not a variant of the model
@@ -167,15 +190,15 @@ def plot_laplace(rows, out, name="laplace_error.png"):
         n = [s["particles"] for s in sel]
         e = [100 * s["errors"]["laplace_pressure"] for s in sel]
         w = [s["wall_time_s"] for s in sel]
-        # bars: the spread (std) of the averaged samples' core pressure
-        bar = [100 * core_spread(s) for s in sel]
+        # bars: how well the mean is known (the spread of five block means), not the swing
+        bar = [100 * mean_spread(s) for s in sel]
         label = f"parsph {method}" + (f" ({var})" if var else "")
         for ax, xs in ((a, n), (b, w)):
             ax.errorbar(xs, e, yerr=bar, fmt=marker + "-", color=colour, capsize=3, label=label)
         dp = 2 * sel[0]["parameters"]["sigma"] / sel[0]["parameters"]["r0"]
         c.errorbar([s["parameters"]["resolution"] for s in sel],
                    [s["metrics"]["p_core_Pa"] for s in sel],
-                   yerr=[core_spread(s) * dp for s in sel], fmt=marker + "-", color=colour,
+                   yerr=[mean_spread(s) * dp for s in sel], fmt=marker + "-", color=colour,
                    capsize=3, label=label)
     thesis = []
     for method in sorted({m for m, _ in lines}):
@@ -187,10 +210,10 @@ def plot_laplace(rows, out, name="laplace_error.png"):
         c.axhline(2 * first["sigma"] / first["r0"], color="k", ls=":", lw=1.0,
                   label="2 sigma / r0 (Eq. 6.2)")
     a.set_xlabel("particles")
-    a.set_ylabel("error of the Laplace jump [%] (bars: sample spread)")
+    a.set_ylabel("Laplace jump error [%] (bars: 5-block spread)")
     b.set_xlabel("wall time, one rank [s]")
     c.set_xlabel("r0 / dx")
-    c.set_ylabel("core pressure [Pa] (bars: sample spread)")
+    c.set_ylabel("core pressure [Pa] (bars: 5-block spread)")
     for ax in (a, b):
         ax.set_xscale("log")
         ax.set_yscale("log")
@@ -212,8 +235,9 @@ def plot_held(rows, out, name):
     """The CSF drops' core pressure samples against time, one panel per resolution, with and
     without the free-surface rows' margin (docs/surface_tension.md, "The free-surface rows
     chatter"); dashed: the mean over the averaged samples (the last fifth, without those after
-    a shortened step), dotted: 2 sigma / r0."""
-    sel = [s for s in rows if s["case"].endswith("csf") and s["_monitor"]]
+    a shortened step), dotted: 2 sigma / r0.  Runs of other variants are left out."""
+    sel = [s for s in rows if s["case"].endswith("csf") and s["_monitor"]
+           and variant(s) in ("", f"free_surface_hysteresis={held_margin(s):g}")]
     res = sorted({s["parameters"]["resolution"] for s in sel})
     if not res:
         return
@@ -319,7 +343,9 @@ def main(argv=None):
         key = "drop_oscillation" if key.startswith("drop_oscillation") else key
         groups.setdefault(key, []).append(s)
     keys = {"laplace_drop": ["laplace_pressure", "p_core_Pa", "p_core_sample_std_rel",
-                             "shell_minus_core_rel", "p_std_inner_rel"],
+                             "p_core_alternation_rel", "p_core_step_autocorrelation",
+                             "p_core_blocks_std_rel", "shell_minus_core_rel",
+                             "p_std_inner_rel", "samples_averaged"],
             "drop_oscillation": ["omega", "damping", "period", "omega_fit", "lambda_fit",
                                  "lambda_fit_aspect", "lambda_fit_extent"],
             "plateau_rayleigh": ["tear_off_t_over_tc", "tear_off_vs_thesis", "r_max_end_over_r0"],

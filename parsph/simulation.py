@@ -204,6 +204,7 @@ class RunView:
         self._sim = sim
         self.t = sim.t
         self.step = sim.step
+        self.dt = float(sim.dt)   # the step just taken (NaN before the first)
         self.scene = sim.scene
         self.params = sim.params
         red = sim.reducer

@@ -10,13 +10,22 @@ above; CSF: eta = 0.05 Pa s, h = 2 dx, epsilon_n = 0.3/h, viscosity 4.38 (``--se
 viscosity=stress`` for the stress divergence, docs/flow.md).
 Reference: Delta p = 2 sigma / r0 = 20 Pa (Eq. 6.2).
 Reports: the mean pressure of the particles within r0/2 of the drop's centre of mass, averaged
-over the monitor samples of the last fifth of the run (the thesis averages 0.8-1.0 s) and its
-relative error; how flat the pressure is (the mean pressure of the shell 0.5-0.8 r0 against the
-core, and the standard deviation over r < 0.8 r0, both relative to 20 Pa and averaged over the
-same samples); the largest speed and how far the centre of mass moved.  Samples taken right
-after a step shortened to land on an output time or the end (dt under 0.9 of the full step)
-are left out (``samples_after_short_steps``): a CSF drop's pressure then swings by up to half
-the jump.  ``p_core_sample_std_rel`` is the spread of the averaged samples' core pressure.
+over every step of the last fifth of the run (the thesis averages 0.8-1.0 s) and its relative
+error; how flat the pressure is (the mean pressure of the shell 0.5-0.8 r0 against the core,
+and the standard deviation over r < 0.8 r0, both relative to 20 Pa and averaged over the same
+steps); the largest speed and how far the centre of mass moved.  The pressures are read after
+every step, not at the monitor cadence: a CSF drop's free-surface rows can change type at every
+step, and its core pressure then alternates between two levels (18.85 and 13.62 Pa at r0/dx =
+20, docs/validation.md); samples at a cadence that a constant dt divides evenly all fall on one
+of them.  ``p_core_alternation_rel`` is the difference between the means of the odd and the
+even steps, over 20 Pa, and ``p_core_step_autocorrelation`` the correlation of the core
+pressure of one step with the next (-1: it alternates; 0: no memory); ``p_core_blocks_std_rel``
+is the spread of the means of five runs of consecutive averaged steps, over 20 Pa: how well
+the mean is known.  Steps shortened to land on an output time or the end (dt under 0.9 of
+the full step) are left out (``samples_after_short_steps``): a CSF drop's pressure then swings
+by up to half the jump.  ``p_core_sample_std_rel`` is the spread of the averaged steps' core
+pressure.  ``samples`` sets the cadence of the costlier monitor figures (the nearest-neighbour
+spacing and the farthest particle), which are NaN on the steps between.
 Thesis: YL 13.6 % (r0/dx = 10) -> 2.5 % (40); CSF 18.0 % (10) -> 1.0 % (40).
 
     python -m parsph cases/validation/laplace_drop.py --set method=csf --set resolution=15
@@ -36,9 +45,8 @@ PARAMETERS = dict(
     normal_threshold=None,       # epsilon_n h; None: as the thesis per method and resolution
     end_time=0.1,                # the pressure of an incompressible drop at rest is set at once;
     cfl=0.25,                    # the thesis ran 1 s (its figures average 0.8-1.0 s)
-    samples=100,                 # monitor samples over the run: the CSF drop's core pressure
-                                 # spreads by 6-8 % of the jump between samples at r0/dx =
-                                 # 8-15, so the last fifth needs more than the 4 of 20
+    samples=100,                 # how often over the run the monitor also writes the
+                                 # spacing and the farthest particle (the pressures: every step)
     shepard_scaling=None,        # the (1 + 1/S) of Eqs. 6.15/6.28 (True, the default) or 2
                                  # (Eqs. 6.2/6.27, False)
     viscosity=None,              # None: the thesis's, "4.41" (YL) or "4.38" (CSF); "stress"
@@ -73,7 +81,7 @@ def build(p):
                   viscosity=p.viscosity or ("4.41" if p.method == "young_laplace" else "4.38"),
                   normal_threshold=eps, domain=((-R, -R, -R), (R, R, R)),
                   shepard_scaling=p.shepard_scaling,
-                  monitor_every=p.end_time / p.samples)
+                  monitor_every=0.0)                # every step: see the docstring
     scene.add("drop", Sphere((0, 0, 0), p.r0), species="liquid", material=liquid)
     dp_exact = 2.0 * p.sigma / p.r0                                               # (6.2)
 
@@ -92,12 +100,19 @@ def build(p):
         m = mean(run, pr, inner)
         return math.sqrt(max(mean(run, (pr - m) ** 2, inner), 0.0))
 
+    every = p.end_time / p.samples
+
     def monitor(run):
         pr, r, c = zones(run)
-        return {"p_core": mean(run, pr, r < 0.5), "p_shell": mean(run, pr, (r >= 0.5) & (r < 0.8)),
-                "p_std_inner": spread(run, pr, r),
-                "spacing_mean_over_dx": analysis.spacing(run, dx)[0],
-                "farthest_over_r0": analysis.farthest(run, c) / p.r0}
+        row = {"p_core": mean(run, pr, r < 0.5), "p_shell": mean(run, pr, (r >= 0.5) & (r < 0.8)),
+               "p_std_inner": spread(run, pr, r)}
+        # the spacing (a k-d tree, a few per cent of a step) on the steps that pass a multiple
+        # of ``every``: decided from t and dt alone, so a restart keeps the cadence
+        due = not run.dt > 0 or (math.floor(run.t / every * (1 + 1e-12))   # the start: due
+                                 > math.floor((run.t - run.dt) / every * (1 + 1e-12)))
+        row["spacing_mean_over_dx"] = analysis.spacing(run, dx)[0] if due else math.nan
+        row["farthest_over_r0"] = analysis.farthest(run, c) / p.r0 if due else math.nan
+        return row
 
     def report(run):
         pr, r, c = zones(run)
@@ -110,6 +125,16 @@ def build(p):
         kept = [row for row in late if row["dt"] >= 0.9 * full] or late
         cores = [row["p_core"] for row in kept]
         p_core = float(np.mean(cores))
+        # a step-to-step alternation of the free-surface rows shows as odd and even steps apart
+        parity = [[row["p_core"] for row in kept if row["step"] % 2 == k] for k in (0, 1)]
+        alternation = (abs(np.mean(parity[0]) - np.mean(parity[1])) / dp_exact
+                       if all(parity) else 0.0)
+        dev = np.array(cores) - p_core
+        lag1 = float(np.mean(dev[:-1] * dev[1:]) / np.mean(dev ** 2)) if len(dev) > 2 and \
+            np.any(dev) else 0.0
+        # how well the mean is known: the spread of the means of five runs of steps in a row
+        blocks = float(np.std([np.mean(b) for b in np.array_split(cores, 5)])) \
+            if len(cores) >= 5 else float(np.std(cores))
         p_shell = float(np.mean([row["p_shell"] for row in kept]))
         stds = [row["p_std_inner"] for row in kept if "p_std_inner" in row]
         # a series written before the monitor had it: the final state's
@@ -125,8 +150,11 @@ def build(p):
                             "spacing_mean_over_dx": gap[0], "spacing_min_over_dx": gap[1],
                             "farthest_over_r0": analysis.farthest(run, c) / p.r0,
                             "samples_averaged": len(kept),
-                            # the spread of the averaged samples (std / 20 Pa)
+                            # the spread of the averaged steps (std / 20 Pa)
                             "p_core_sample_std_rel": float(np.std(cores)) / dp_exact,
+                            "p_core_alternation_rel": float(alternation),
+                            "p_core_step_autocorrelation": lag1,
+                            "p_core_blocks_std_rel": blocks / dp_exact,
                             "samples_after_short_steps": len(late) - len(kept), "h_over_dx": hdx,
                             "normal_threshold": eps, "eta": eta},
                 "reference": "Young-Laplace jump 2 sigma / r0 = %.4g Pa (Eq. 6.2)" % dp_exact,

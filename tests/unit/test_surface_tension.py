@@ -459,3 +459,40 @@ def test_laplace_plot_groups_runs_by_their_variant():
     assert plots.variant(run("csf", 15.0, "free_surface_hysteresis=0.02", "samples=200")) == \
         "free_surface_hysteresis=0.02"
     assert plots.variant(run("csf", 10.0, "csf_delta=raw")) == "csf_delta=raw"
+
+
+def test_laplace_case_averages_every_step_and_reports_an_alternation():
+    """The Laplace case reads its pressures after every step and averages them all: a CSF
+    drop whose free-surface rows change type at every step alternates between two core
+    pressures (18.85 and 13.62 Pa at r0/dx = 20, docs/validation.md), and samples every 20
+    steps of a constant dt all fell on one of them.  Here the report is fed such a series
+    (constant dt, 18.85 Pa on even steps, 13.62 on odd ones, a shortened landing step of
+    5 Pa at the end): it must give their mean, 16.235 Pa, to rounding, name the alternation
+    (5.23 Pa over 20 Pa = 0.2615) and leave the short step out."""
+    from types import SimpleNamespace
+
+    from parsph.case import build_scene, load_module
+
+    case = load_module(str(LAPLACE))
+    scene, params = build_scene(case, {"method": "csf", "resolution": "6"})
+    assert scene.monitor_every == 0           # every step: a cadence can alias the alternation
+    dt, steps = 2.5e-5, 4000
+    rows = [{"step": k, "time": k * dt, "dt": dt, "p_core": 18.85 if k % 2 == 0 else 13.62,
+             "p_shell": 16.0, "p_std_inner": 0.1} for k in range(1, steps + 1)]
+    rows[-1].update(dt=0.2 * dt, p_core=5.0)  # the step that lands on the end
+    dx = params["r0"] / params["resolution"]
+    g = (np.arange(-6, 6) + 0.5) * dx
+    X = np.array(np.meshgrid(g, g, g, indexing="ij")).reshape(3, -1).T
+    X = X[np.linalg.norm(X, axis=1) <= params["r0"]]
+    fields = {"x": X, "p": np.full(len(X), 16.0), "u": np.zeros_like(X)}
+    run = SimpleNamespace(monitor=rows, t=steps * dt, x=lambda species=None: X,
+                          field=lambda name, species=None: fields[name],
+                          count=lambda species=None: len(X), sum=lambda v: v, max=lambda v: v,
+                          min=lambda v: v)
+    m = scene.report(run)["metrics"]
+    assert m["p_core_Pa"] == pytest.approx(0.5 * (18.85 + 13.62), rel=1e-3)   # 800 steps, even
+    assert m["p_core_alternation_rel"] == pytest.approx((18.85 - 13.62) / 20.0, rel=1e-3)
+    assert m["p_core_step_autocorrelation"] == pytest.approx(-1.0)   # each step flips
+    assert m["p_core_blocks_std_rel"] < 1e-3        # 160 steps a block, half on each level
+    assert m["samples_after_short_steps"] == 1
+    assert m["samples_averaged"] == 0.2 * steps     # every step of the last fifth but the short one

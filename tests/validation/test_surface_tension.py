@@ -29,9 +29,9 @@ def test_laplace_pressure_jump(tmp_path, method, scaling, bound, spacing):
     False): 15.5 %, 0.99 dx (9.9 % at 10).  The (1 + 1/S) raises p_o in the outer layers of the
     free-surface band, and with the outer-pressure gradient the core takes the band's mean
     (docs/surface_tension.md).  With the printed gradient and no band average, 6.9 % but 0.38 dx:
-    the surface layers had clumped.  CSF: measured 17.6 %, spacing 0.80 dx (the 20 samples of
-    the last fifth spread by 6.1 % of 20 Pa; 14.2 % from the 4 samples of the case's former
-    default): its band curvature is 19 % high on this lattice and converges from above
+    the surface layers had clumped.  CSF: measured 14.0 %, spacing 0.80 dx (the mean of the last fifth's 79
+    steps, which spread by 7.4 % of 20 Pa; 17.6 % from 20 monitor samples, 14.2 % from 4):
+    its band curvature is 19 % high on this lattice and converges from above
     (docs; thesis 18.0 % at r0/dx = 10; 5.0 % with the old correction matrix, whose error grew
     with resolution).  A coarser drop and a shorter run are worse, and a sign error in the
     curvature or the force would give a negative pressure or an error near 100 %."""
@@ -44,10 +44,10 @@ def test_laplace_pressure_jump(tmp_path, method, scaling, bound, spacing):
     assert err < bound, err
     assert s["terms"]["flow"]["retries"] == 0
     assert s["metrics"]["spacing_mean_over_dx"] > spacing, s["metrics"]
-    # the average is over the last fifth's samples (20 of the case's 100 here, 19-20 kept):
-    # the CSF drop's samples spread by 6.1 % of 20 Pa, so four or five of them (the former
-    # default) moved its error by 3 points
-    assert s["metrics"]["samples_averaged"] >= 15, s["metrics"]
+    # the average is over every step of the last fifth (79 of the CSF drop's 404 steps, the
+    # two short landing steps left out): its core pressure swings by 7.4 % of 20 Pa from step
+    # to step, and samples at a cadence that dt divides evenly fall on one phase of it
+    assert s["metrics"]["samples_averaged"] >= 0.19 * s["steps"] - 3, s["metrics"]
 
 
 def test_csf_drop_oscillation_frequency_and_damping(tmp_path):
