@@ -15,7 +15,7 @@ error; how flat the pressure is (the mean pressure of the shell 0.5-0.8 r0 again
 and the standard deviation over r < 0.8 r0, both relative to 20 Pa and averaged over the same
 steps); the largest speed and how far the centre of mass moved.  The pressures are read after
 every step, not at the monitor cadence: a CSF drop's free-surface rows can change type at every
-step, and its core pressure then alternates between two levels (18.85 and 13.62 Pa at r0/dx =
+step, and its core pressure then alternates between two levels (18.8 and 13.0 Pa at r0/dx =
 20, docs/validation.md); samples at a cadence that a constant dt divides evenly all fall on one
 of them.  ``p_core_alternation_rel`` is the difference between the means of the odd and the
 even steps, over 20 Pa, and ``p_core_step_autocorrelation`` the correlation of the core
