@@ -90,40 +90,33 @@ def table(rows, keys):
     return "\n".join(lines)
 
 
-def _kept_cores(s):
-    """The core pressures the Laplace case averages, from the run's monitor: the rows of the
-    last fifth without those after a shortened step (cases/validation/laplace_drop.py)."""
-    late = [r for r in s["_monitor"] if r["time"] >= 0.8 * s["sim_time"] - 1e-15]
-    if not late:
-        return []
-    full = max(r["dt"] for r in late)
-    return [r["p_core"] for r in late if r["dt"] >= 0.9 * full]
-
-
 def _jump(s):
     return 2 * s["parameters"]["sigma"] / s["parameters"]["r0"]
 
 
+def _core_metric(s, name):
+    """The Laplace run's ``name`` metric; for runs made before the case reported it, the same
+    from its monitor, as the case's report computes it (its ``averaged_steps`` and
+    ``core_statistics``); 0 for a run without a monitor."""
+    if name in s["metrics"]:
+        return s["metrics"][name]
+    if not s["_monitor"]:
+        return 0.0
+    case = _laplace_defaults()[0]
+    kept = case.averaged_steps(s["_monitor"], s["sim_time"])[1]
+    return case.core_statistics(kept, _jump(s))[name]
+
+
 def core_spread(s):
-    """The run's ``p_core_sample_std_rel`` (how far the core pressure swings between the
-    averaged steps or samples); for runs made before the case reported it, the same from its
-    monitor, over 2 sigma / r0."""
-    if "p_core_sample_std_rel" in s["metrics"]:
-        return s["metrics"]["p_core_sample_std_rel"]
-    cores = _kept_cores(s)
-    return float(np.std(cores)) / _jump(s) if cores else 0.0
+    """How far the run's core pressure swings between the averaged steps (or, in older runs,
+    samples), over 2 sigma / r0: ``p_core_sample_std_rel``."""
+    return _core_metric(s, "p_core_sample_std_rel")
 
 
 def mean_spread(s):
-    """How well the run's averaged core pressure is known, over 2 sigma / r0: its
-    ``p_core_blocks_std_rel`` (the spread of the means of five runs of consecutive averaged
-    steps), or the same from its monitor for runs made before the case reported it."""
-    if "p_core_blocks_std_rel" in s["metrics"]:
-        return s["metrics"]["p_core_blocks_std_rel"]
-    cores = _kept_cores(s)
-    if len(cores) < 5:
-        return core_spread(s)
-    return float(np.std([np.mean(b) for b in np.array_split(cores, 5)])) / _jump(s)
+    """How well the run's averaged core pressure is known, over 2 sigma / r0: the spread of
+    the means of five runs of consecutive averaged steps, ``p_core_blocks_std_rel``."""
+    return _core_metric(s, "p_core_blocks_std_rel")
 
 
 # --set names that pick a resolution or the length of a run, not a variant of the model
@@ -195,7 +188,7 @@ def plot_laplace(rows, out, name="laplace_error.png"):
         label = f"parsph {method}" + (f" ({var})" if var else "")
         for ax, xs in ((a, n), (b, w)):
             ax.errorbar(xs, e, yerr=bar, fmt=marker + "-", color=colour, capsize=3, label=label)
-        dp = 2 * sel[0]["parameters"]["sigma"] / sel[0]["parameters"]["r0"]
+        dp = _jump(sel[0])
         c.errorbar([s["parameters"]["resolution"] for s in sel],
                    [s["metrics"]["p_core_Pa"] for s in sel],
                    yerr=[mean_spread(s) * dp for s in sel], fmt=marker + "-", color=colour,
@@ -252,7 +245,7 @@ def plot_held(rows, out, name):
                     label=f"delta = {d:g}: {s['metrics']['p_core_Pa']:.2f} Pa, "
                           f"spread {100 * core_spread(s):.1f} %")
             ax.axhline(s["metrics"]["p_core_Pa"], color=f"C{k}", ls="--", lw=0.8)
-        dp = 2 * sel[0]["parameters"]["sigma"] / sel[0]["parameters"]["r0"]
+        dp = _jump(sel[0])
         ax.axhline(dp, color="k", ls=":", lw=1.0)
         ax.set_title(f"CSF Laplace drop, r0/dx = {r:g}")
         ax.set_xlabel("t [ms]")

@@ -68,6 +68,37 @@ def settings(p):
     return eta, hdx, eps
 
 
+def averaged_steps(rows, end_time):
+    """(late, kept): the monitor rows of the last fifth of a run to ``end_time``, and those of
+    them the report averages.  Left out: the steps shortened to land on an output time or the
+    end (dt under 0.9 of the full step): a pressure that is not at rest carries the step's
+    leftover divergence over dt, and a step a quarter as long gave a CSF drop 6.7-9.6 Pa
+    instead of 16-19."""
+    late = [row for row in rows if row["time"] >= 0.8 * end_time - 1e-15] or rows[-1:]
+    full = max(row["dt"] for row in late)
+    return late, [row for row in late if row["dt"] >= 0.9 * full] or late
+
+
+def core_statistics(kept, dp):
+    """The core pressure's mean over the ``kept`` monitor rows and how it moves, relative to
+    the jump ``dp`` (module docstring): the step-to-step spread, the odd steps' mean against
+    the even steps' (a step-to-step alternation of the free-surface rows keeps them apart),
+    the lag-1 autocorrelation, and the spread of the means of five runs of consecutive rows
+    (how well the mean is known)."""
+    cores = np.array([row["p_core"] for row in kept])
+    mean = float(np.mean(cores))
+    parity = [[row["p_core"] for row in kept if row["step"] % 2 == k] for k in (0, 1)]
+    alternation = abs(np.mean(parity[0]) - np.mean(parity[1])) if all(parity) else 0.0
+    dev = cores - mean
+    lag1 = float(np.mean(dev[:-1] * dev[1:]) / np.mean(dev ** 2)) \
+        if len(dev) > 2 and np.any(dev) else 0.0
+    blocks = float(np.std([np.mean(b) for b in np.array_split(cores, 5)])) \
+        if len(cores) >= 5 else float(np.std(cores))
+    return {"p_core_Pa": mean, "p_core_sample_std_rel": float(np.std(cores)) / dp,
+            "p_core_alternation_rel": float(alternation) / dp,
+            "p_core_step_autocorrelation": lag1, "p_core_blocks_std_rel": blocks / dp}
+
+
 def build(p):
     if p.method not in ("young_laplace", "csf", "pairwise_tension"):
         from parsph.errors import InputError
@@ -116,25 +147,9 @@ def build(p):
 
     def report(run):
         pr, r, c = zones(run)
-        rows = run.monitor
-        late = [row for row in rows if row["time"] >= 0.8 * p.end_time - 1e-15] or rows[-1:]
-        # leave out samples taken right after a step shortened to land on an output time (or
-        # the end): a pressure that is not at rest carries the step's leftover divergence over
-        # dt, and a step a quarter as long gave a CSF drop 6.7-9.6 Pa instead of 16-19
-        full = max(row["dt"] for row in late)
-        kept = [row for row in late if row["dt"] >= 0.9 * full] or late
-        cores = [row["p_core"] for row in kept]
-        p_core = float(np.mean(cores))
-        # a step-to-step alternation of the free-surface rows shows as odd and even steps apart
-        parity = [[row["p_core"] for row in kept if row["step"] % 2 == k] for k in (0, 1)]
-        alternation = (abs(np.mean(parity[0]) - np.mean(parity[1])) / dp_exact
-                       if all(parity) else 0.0)
-        dev = np.array(cores) - p_core
-        lag1 = float(np.mean(dev[:-1] * dev[1:]) / np.mean(dev ** 2)) if len(dev) > 2 and \
-            np.any(dev) else 0.0
-        # how well the mean is known: the spread of the means of five runs of steps in a row
-        blocks = float(np.std([np.mean(b) for b in np.array_split(cores, 5)])) \
-            if len(cores) >= 5 else float(np.std(cores))
+        late, kept = averaged_steps(run.monitor, p.end_time)
+        stats = core_statistics(kept, dp_exact)
+        p_core = stats["p_core_Pa"]
         p_shell = float(np.mean([row["p_shell"] for row in kept]))
         stds = [row["p_std_inner"] for row in kept if "p_std_inner" in row]
         # a series written before the monitor had it: the final state's
@@ -143,18 +158,13 @@ def build(p):
         speed = run.max(np.max(np.linalg.norm(u, axis=1)) if len(u) else 0.0)
         err = abs(p_core - dp_exact) / dp_exact
         gap = analysis.spacing(run, dx)
-        return {"metrics": {"p_core_Pa": p_core, "p_shell_Pa": p_shell,
+        return {"metrics": {**stats, "p_shell_Pa": p_shell,
                             "shell_minus_core_rel": (p_shell - p_core) / dp_exact,
                             "p_std_inner_rel": std / dp_exact, "max_speed": speed,
                             "centre_shift_over_dx": float(np.linalg.norm(c)) / dx,
                             "spacing_mean_over_dx": gap[0], "spacing_min_over_dx": gap[1],
                             "farthest_over_r0": analysis.farthest(run, c) / p.r0,
                             "samples_averaged": len(kept),
-                            # the spread of the averaged steps (std / 20 Pa)
-                            "p_core_sample_std_rel": float(np.std(cores)) / dp_exact,
-                            "p_core_alternation_rel": float(alternation),
-                            "p_core_step_autocorrelation": lag1,
-                            "p_core_blocks_std_rel": blocks / dp_exact,
                             "samples_after_short_steps": len(late) - len(kept), "h_over_dx": hdx,
                             "normal_threshold": eps, "eta": eta},
                 "reference": "Young-Laplace jump 2 sigma / r0 = %.4g Pa (Eq. 6.2)" % dp_exact,

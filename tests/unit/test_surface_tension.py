@@ -464,7 +464,7 @@ def test_laplace_plot_groups_runs_by_their_variant():
 def test_laplace_case_averages_every_step_and_reports_an_alternation():
     """The Laplace case reads its pressures after every step and averages them all: a CSF
     drop whose free-surface rows change type at every step alternates between two core
-    pressures (18.85 and 13.62 Pa at r0/dx = 20, docs/validation.md), and samples every 20
+    pressures (18.8 and 13.0 Pa at r0/dx = 20, docs/validation.md), and samples every 20
     steps of a constant dt all fell on one of them.  Here the report is fed such a series
     (constant dt, 18.85 Pa on even steps, 13.62 on odd ones, a shortened landing step of
     5 Pa at the end): it must give their mean, 16.235 Pa, to rounding, name the alternation

@@ -29,9 +29,9 @@ def test_laplace_pressure_jump(tmp_path, method, scaling, bound, spacing):
     False): 15.5 %, 0.99 dx (9.9 % at 10).  The (1 + 1/S) raises p_o in the outer layers of the
     free-surface band, and with the outer-pressure gradient the core takes the band's mean
     (docs/surface_tension.md).  With the printed gradient and no band average, 6.9 % but 0.38 dx:
-    the surface layers had clumped.  CSF: measured 14.0 %, spacing 0.80 dx (the mean of the last fifth's 79
-    steps, which spread by 7.4 % of 20 Pa; 17.6 % from 20 monitor samples, 14.2 % from 4):
-    its band curvature is 19 % high on this lattice and converges from above
+    the surface layers had clumped.  CSF: measured 14.0 %, spacing 0.80 dx (the mean of the
+    last fifth's 79 steps, which spread by 7.4 % of 20 Pa; 17.6 % from 20 monitor samples,
+    14.2 % from 4): its band curvature is 19 % high on this lattice and converges from above
     (docs; thesis 18.0 % at r0/dx = 10; 5.0 % with the old correction matrix, whose error grew
     with resolution).  A coarser drop and a shorter run are worse, and a sign error in the
     curvature or the force would give a negative pressure or an error near 100 %."""
