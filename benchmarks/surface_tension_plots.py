@@ -73,11 +73,12 @@ def table(rows, keys):
     for s in rows:
         params = ", ".join(f"{k}={v}" for k, v in sorted(s.get("parameters", {}).items())
                            if k in ("method", "resolution", "L_over_dx", "r0_over_dx", "psi",
-                                    "drops", "contact_angle", "shifting", "viscosity")
+                                    "drops", "contact_angle", "shifting", "viscosity",
+                                    "shepard_scaling")
                            and v is not None)
         run_control = {k: v for k, v in sorted(settings(s).items())
-                       if k in ("free_surface_hysteresis", "csf_delta", "csf_force",
-                                "normal_threshold")}
+                       if k in ("free_surface_hysteresis", "free_surface_shepard", "csf_delta",
+                                "csf_force", "normal_threshold")}
         params = ", ".join([params] + [f"{k}={v}" for k, v in run_control.items()])
         vals = []
         for k in keys:
