@@ -496,3 +496,29 @@ def test_laplace_case_averages_every_step_and_reports_an_alternation():
     assert m["p_core_blocks_std_rel"] < 1e-3        # 160 steps a block, half on each level
     assert m["samples_after_short_steps"] == 1
     assert m["samples_averaged"] == 0.2 * steps     # every step of the last fifth but the short one
+
+
+def test_step_alternation_statistics_tell_a_flip_from_a_drift():
+    """benchmarks/step_alternation.py (docs/validation.md, the kinetic energies read at every
+    step): a decaying series with a (-1)^step part of 5 % of its level must read as
+    alternating (lag 1 near -1, amplitude 5 %), the same series without it as drift (lag 1 near
+    +1, amplitude 0).  The 9-step running mean takes 1/9 of the alternation with it
+    (-1 +1 ... over an odd window leaves one sign), so the amplitude reads 5 % (1 - 1/9) and
+    the bound is that to 2 %; the shortened last step is left out."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("step_alternation",
+                                                  ROOT / "benchmarks" / "step_alternation.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    steps = np.arange(1, 401)
+    dts = np.full(400, 1e-4)
+    dts[-1] = 0.3e-4                       # a step shortened to land on the end
+    times = np.cumsum(dts)
+    base = np.exp(-times / 0.02)
+    flip = mod.step_statistics(times, dts, steps, base * (1 + 0.05 * (-1.0) ** steps))
+    drift = mod.step_statistics(times, dts, steps, base)
+    assert flip["steps"] == drift["steps"] == 200        # the second half less the short step
+    assert flip["lag1"] < -0.95 and drift["lag1"] > 0.9, (flip, drift)
+    assert flip["alternating"] == pytest.approx(0.05 * (1 - 1 / 9), rel=0.02)
+    assert drift["alternating"] < 1e-3

@@ -53,16 +53,16 @@ def test_laplace_pressure_jump(tmp_path, method, scaling, bound, spacing):
 def test_csf_drop_oscillation_frequency_and_damping(tmp_path):
     """r0/dx = 8, 1.5 periods, with the case's viscous stress divergence (``viscosity="stress"``):
     the x semi-axis (from the second moment) oscillates within 5 % of Eq. 6.60's omega and
-    damps within 15 % of its lambda.  Measured 0.6 % and 4.7 % (3.4 % for the fit to
-    a_x - a_yz; thesis 7.5 % and 5.1 % at r0/dx = 20).  With the Morris sum of Eq. 4.38 lambda
+    damps within 15 % of its lambda.  Measured 0.8 % and 1.8 % (9.9 % for the fit to
+    a_x - a_yz; thesis 7.5 % and 5.1 % at r0/dx = 20; 2026-12-24).  With the Morris sum of Eq. 4.38 lambda
     was -2.5 1/s against 25 (the amplitude grows), with 4.41 -1.6: both fail the damping bound
-    by a factor of seven.  The margin covers the resolution's spread (r0/dx = 12: 3.7 % and
+    by a factor of seven.  The margin covers the resolution's spread (r0/dx = 12: 3.5 % and
     32 %, docs/validation.md is the table)."""
     s = run_case(OSC, MPI.COMM_SELF, out=str(tmp_path), sets={"resolution": 8.0})
     e, m = s["errors"], s["metrics"]
     assert e["omega"] < 0.05, e
     assert e["damping"] < 0.15, e
-    # and not below the linear normal mode at this Oh = 0.05 (21.9 1/s; measured 26.2)
+    # and not below the linear normal mode at this Oh = 0.05 (21.9 1/s; measured 24.5)
     assert m["lambda_fit"] > 0.8 * m["lambda_normal_mode"], m
     assert abs(m["lambda_fit_aspect"] - m["lambda_ref"]) < 0.15 * m["lambda_ref"], m
     assert m["fit_rms_over_amplitude"] < 0.05, m      # the damped cosine describes the motion
