@@ -10,6 +10,17 @@ HEAT_CUBE = ROOT / "cases" / "validation" / "heat_cube.py"
 PERIODIC_HEAT = ROOT / "tests" / "cases" / "periodic_heat.py"
 
 
+def load_benchmark(name):
+    """The module of the script ``benchmarks/<name>.py`` (scripts, not a package: loaded by
+    path, as a case file is, without running their ``main``)."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(name, ROOT / "benchmarks" / f"{name}.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
 def by_gid(path, *fields):
     """Fields of a snapshot or checkpoint, rows sorted by global id."""
     with h5py.File(path, "r") as f:

@@ -17,6 +17,7 @@ from scipy.special import erfc
 
 from parsph import evaporation as ev
 from parsph.errors import InputError
+from tests.helpers import load_benchmark
 
 TI, AR = ev.TITANIUM, ev.ARGON
 GAMMA = 5.0 / 3.0
@@ -352,13 +353,9 @@ def test_another_metal():
 
 def test_plot_script_writes_its_figures(tmp_path):
     """benchmarks/plot_evaporation.py is importable and writes its three figures (about 2 s)."""
-    import importlib.util
     import os
 
-    path = os.path.join(os.path.dirname(__file__), "..", "..", "benchmarks", "plot_evaporation.py")
-    spec = importlib.util.spec_from_file_location("plot_evaporation", path)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
+    mod = load_benchmark("plot_evaporation")
     out = mod.main(outdir=str(tmp_path), with_timings=False, quiet=True)
     for f in out["figures"].values():
         assert os.path.getsize(f) > 10_000   # a real PNG, not an empty canvas

@@ -7,7 +7,6 @@ against the model") and set the tolerance a little above it: they guard the numb
 the docs, and the places where the thesis's fits disagree with its own model are asserted as
 disagreements (sign and size), not hidden under a loose tolerance.
 """
-import importlib.util
 import math
 from pathlib import Path
 
@@ -17,8 +16,8 @@ import pytest
 from parsph import optics as o
 from parsph.errors import InputError
 from parsph.materials import titanium_density
+from tests.helpers import load_benchmark
 
-ROOT = Path(__file__).resolve().parents[2]
 TM, TB = o.T_MELT, o.T_BOIL
 TM_PLUS = np.nextafter(TM, np.inf)
 # 300 K .. T_boil every 10 K, with both sides of T_m and T_boil itself
@@ -355,10 +354,7 @@ def test_bad_names_fail_with_input_error():
 def test_plot_script_writes_figures(tmp_path):
     """benchmarks/plot_optics.py's main() is importable and writes its PNGs (about 2 s)."""
     pytest.importorskip("matplotlib")
-    script = ROOT / "benchmarks" / "plot_optics.py"
-    spec = importlib.util.spec_from_file_location("plot_optics", script)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
+    mod = load_benchmark("plot_optics")
     paths = mod.main(outdir=tmp_path)
     assert len(paths) == 2
     for p in paths:

@@ -14,7 +14,7 @@ from parsph.errors import InputError
 from parsph.kernels import NeighbourList
 from parsph.physics import surface_tension as st
 from parsph.physics.flow import shepard_split, surface_average
-from tests.helpers import ROOT
+from tests.helpers import ROOT, load_benchmark
 
 LAPLACE = ROOT / "cases" / "validation" / "laplace_drop.py"
 HYDRO = ROOT / "cases" / "validation" / "hydrostatic.py"
@@ -267,12 +267,7 @@ def test_csf_band_sum_of_a_flat_lattice_face():
     the band sum of (1 + 1/S^n)|n~| dx is 1.019 (raw normal 1.265): a balance of Eq. 6.28
     across the band alone gives about sigma kappa, half the jump (docs/surface_tension.md,
     "The delta function of Eq. 6.26").  The lattice is exact: the bounds are round-off wide."""
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location("csf_band_integral",
-                                                  ROOT / "benchmarks" / "csf_band_integral.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
+    mod = load_benchmark("csf_band_integral")
     depth, sn, m, raw, smoothed_sum, raw_sum, two_sum = mod.band(2.0, 0.3)
     assert list(depth) == [0.0, 1.0]
     assert m == pytest.approx([0.479, 0.301], abs=1e-3) and sn == pytest.approx(0.620, abs=1e-3)
@@ -429,14 +424,9 @@ def test_laplace_plot_groups_runs_by_their_variant():
     that picks the resolution or run length, or sets what the case or scene takes anyway
     (normal_threshold=0.3 on CSF, 0.15 on YL at r0/dx = 10, free_surface_hysteresis=0), is no
     variant; a threshold or margin the case would not take is."""
-    import importlib.util
-
     from parsph.case import load_module
 
-    spec = importlib.util.spec_from_file_location(
-        "surface_tension_plots", ROOT / "benchmarks" / "surface_tension_plots.py")
-    plots = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(plots)
+    plots = load_benchmark("surface_tension_plots")
     case = load_module(str(ROOT / "cases" / "validation" / "laplace_drop.py"))
 
     def run(method, resolution, *sets):
@@ -505,12 +495,7 @@ def test_step_alternation_statistics_tell_a_flip_from_a_drift():
     +1, amplitude 0).  The 9-step running mean takes 1/9 of the alternation with it
     (-1 +1 ... over an odd window leaves one sign), so the amplitude reads 5 % (1 - 1/9) and
     the bound is that to 2 %; the shortened last step is left out."""
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location("step_alternation",
-                                                  ROOT / "benchmarks" / "step_alternation.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
+    mod = load_benchmark("step_alternation")
     steps = np.arange(1, 401)
     dts = np.full(400, 1e-4)
     dts[-1] = 0.3e-4                       # a step shortened to land on the end

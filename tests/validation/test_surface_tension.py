@@ -54,10 +54,10 @@ def test_csf_drop_oscillation_frequency_and_damping(tmp_path):
     """r0/dx = 8, 1.5 periods, with the case's viscous stress divergence (``viscosity="stress"``):
     the x semi-axis (from the second moment) oscillates within 5 % of Eq. 6.60's omega and
     damps within 15 % of its lambda.  Measured 0.8 % and 1.8 % (9.9 % for the fit to
-    a_x - a_yz; thesis 7.5 % and 5.1 % at r0/dx = 20; 2026-12-24).  With the Morris sum of Eq. 4.38 lambda
-    was -2.5 1/s against 25 (the amplitude grows), with 4.41 -1.6: both fail the damping bound
-    by a factor of seven.  The margin covers the resolution's spread (r0/dx = 12: 3.5 % and
-    32 %, docs/validation.md is the table)."""
+    a_x - a_yz; thesis 7.5 % and 5.1 % at r0/dx = 20; 2026-12-24).  With the Morris sum of
+    Eq. 4.38 lambda was -2.5 1/s against 25 (the amplitude grows), with 4.41 -1.6: both fail the
+    damping bound by a factor of seven.  The margin covers the resolution's spread (r0/dx = 12:
+    3.5 % and 32 %, docs/validation.md is the table)."""
     s = run_case(OSC, MPI.COMM_SELF, out=str(tmp_path), sets={"resolution": 8.0})
     e, m = s["errors"], s["metrics"]
     assert e["omega"] < 0.05, e
