@@ -10,12 +10,14 @@
 #
 # Sizes from `python -m parsph info` with ny = 8: 32,384 particles at L/dx = 160 (25,600
 # liquid), 115,584 at 320, 435,584 at 640 (NY=14, the thesis's depth, multiplies them by 1.75).
-# The step falls as dx (9.6e-6 / 6.5e-6 / 4.9e-6 s at L/dx = 80 / 120 / 160, measured), so
-# the count grows as L/dx: 1,551 steps to 0.015 s at 80, 2,308 at 120, about 3,000 at 160, and
-# about 6,100 / 12,200 at 320 / 640 (estimates).  A step cost 57-80 us per particle on one core
-# of the VM (L/dx = 80 and 120, with -heat_pc_type jacobi), and 1 s for L/dx = 160 on the VM's
-# two ranks.  So L/dx = 320 is about 14 h of one core and 640 about 100 h: on 32 / 64 ranks an
-# hour or more, if the PPE scales as in docs/performance.md (not measured at these sizes).
+# The step falls as dx (9.6e-6 / 6.5e-6 / 4.9e-6 / 2.5e-6 s at L/dx = 80 / 120 / 160 / 320,
+# measured), so the count grows as L/dx: 1,551 steps to 0.015 s at 80, 2,308 at 120, about
+# 3,000 at 160, about 6,000 at 320 (4,800 to 0.012 s) and 12,000 at 640 (an estimate).  A step
+# cost 57-80 us per particle on one core of the VM (L/dx = 80 and 120, with -heat_pc_type
+# jacobi), 1.2 s for L/dx = 160 and 3.7-4.0 s for 320 (ny = 8) on the VM's two ranks (steal
+# 0.04 %): 320 is about 5 h on the two ranks to 0.012 s, 640 about 40 h (3.8 times the
+# particles, twice the steps); on 32 / 64 ranks an hour or more, if the PPE scales as in
+# docs/performance.md (not measured at these sizes).
 # The time limit below suits 160 and 320; give 640 more, or let REQUEUE=1 continue it.
 #
 #SBATCH --job-name=marangoni_cavity
