@@ -5,7 +5,10 @@ Euler 6.72 with Dirichlet walls 6.73) and marangoni (the tangential force of Eq.
 single interfacial layer, docs/marangoni.md).
 Scene: a two-dimensional cavity of length L = 800 um and depth H = L/8, liquid in
 x in [0, L], z in [0, H], closed by walls at x = 0, x = L and z = 0, 4 layers thick (r_max =
-4 dx, h = 2 dx); the side walls stand 2 dx above the liquid.  Periodic along y with ``ny`` = 14
+4 dx, h = 2 dx); the side walls stand ``wall_above`` (10 um, at least 2 dx) above the liquid:
+2 dx up to L/dx = 160; at 320 a wall 2 dx (5 um) high was overrun where the liquid piles up at
+the cold wall (to 2.1 dx above H by 3.2 ms, particles falling down its outside; 2026-12-25).
+Periodic along y with ``ny`` = 14
 layers (the thesis's depth; the flow does not vary along y).  eta = 3.3e-3 Pa s, rho = 4318
 kg/m^3, sigma_T = -5e-5 N/(m K), k = 100 W/(m K), c_p = 100 J/(kg K).  The cold wall (x < 0)
 is at T_c = 300 K, the hot wall (x > L) at T_c + Delta T, Delta T = 400 K.  The bottom wall
@@ -67,6 +70,7 @@ PARAMETERS = dict(
     dT=400.0, T_cold=300.0,  # Delta T [K] and the cold wall's temperature
     u_max=0.1894, Fr=6.76e-2,  # Eq. 6.77 fixes g = (u_max/Fr)^2 / L
     h_over_dx=2.0,
+    wall_above=10e-6,        # side walls' height above the liquid [m], at least 2 dx (docstring)
     # S_a at or below which a liquid particle takes the free-surface rows 4.49 and 4.36 (the
     # thesis's 0.95 in Eq. 6.70).  At h = 2 dx a flat lattice's layers have S = 0.688, 0.933,
     # 0.997, 1.0005 from the top: with 0.95 the second layer's particles gather just under the
@@ -110,7 +114,7 @@ def build(p):
     ny = int(p.ny)
     w = 4 * dx                                  # r_max = 2 h = 4 dx
     W = ny * dx
-    top = H + 2 * dx                            # the side walls end a little above the surface
+    top = H + max(2 * dx, p.wall_above)         # the side walls' top (module docstring)
     g = (p.u_max / p.Fr) ** 2 / L               # (6.77)
     Tc, Th = p.T_cold, p.T_cold + p.dT
     mat = materials.Constant("melt", rho=p.rho, eta=p.eta, k=p.k, cp=p.cp, sigma_T=p.sigma_T)
