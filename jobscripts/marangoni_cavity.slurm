@@ -14,7 +14,7 @@
 # measured), so the count grows as L/dx: 1,551 steps to 0.015 s at 80, 2,308 at 120, about
 # 3,000 at 160, about 6,000 at 320 (4,800 to 0.012 s) and 12,000 at 640 (an estimate).  A step
 # cost 57-80 us per particle on one core of the VM (L/dx = 80 and 120, with -heat_pc_type
-# jacobi), 1.2 s for L/dx = 160 and 3.7-4.0 s for 320 (ny = 8) on the VM's two ranks (steal
+# jacobi), 1.2 s for L/dx = 160 and 3.7-4.5 s for 320 (ny = 8) on the VM's two ranks (steal
 # 0.04 %): 320 is about 5 h on the two ranks to 0.012 s, 640 about 40 h (3.8 times the
 # particles, twice the steps); on 32 / 64 ranks an hour or more, if the PPE scales as in
 # docs/performance.md (not measured at these sizes).
