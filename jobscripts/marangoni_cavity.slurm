@@ -9,7 +9,8 @@
 #     LDX=320 NY=14 sbatch --ntasks-per-node=64 jobscripts/marangoni_cavity.slurm
 #
 # Sizes from `python -m parsph info` with ny = 8: 32,384 particles at L/dx = 160 (25,600
-# liquid), 115,584 at 320, 435,584 at 640 (NY=14, the thesis's depth, multiplies them by 1.75).
+# liquid), 115,712 at 320, 435,968 at 640 (the side walls 10 um above the liquid there: 4 and
+# 8 dx; NY=14, the thesis's depth, multiplies them by 1.75).
 # The step falls as dx (9.6e-6 / 6.5e-6 / 4.9e-6 / 2.5e-6 s at L/dx = 80 / 120 / 160 / 320,
 # measured), so the count grows as L/dx: 1,551 steps to 0.015 s at 80, 2,308 at 120, about
 # 3,000 at 160, about 6,000 at 320 (4,800 to 0.012 s) and 12,000 at 640 (an estimate).  A step

@@ -9,6 +9,7 @@ import numpy as np
 
 from parsph.kernels import SUPPORT, build_neighbours
 from parsph.physics.flow import shepard_split, viscous_accel, wall_velocity
+from parsph.scene import SPECIES
 
 LAYERS, H = 16, 16.0
 
@@ -18,9 +19,9 @@ def _slab(walls=4, half=9, h=2.0):
     X, Y = np.meshgrid(g, g, indexing="ij")
     z = np.r_[np.arange(LAYERS) + 0.5, -(np.arange(walls) + 0.5)]
     x = np.concatenate([np.c_[X.ravel(), Y.ravel(), np.full(X.size, zk)] for zk in z])
-    species = np.where(x[:, 2] > 0, 0, 2).astype(np.int8)
+    species = np.where(x[:, 2] > 0, SPECIES["liquid"], SPECIES["wall"]).astype(np.int8)
     ip, ind = build_neighbours(x, len(x), SUPPORT * h)
-    centre = (np.abs(x[:, 0]) < 1) & (np.abs(x[:, 1]) < 1) & (species == 0)   # four columns
+    centre = (np.abs(x[:, 0]) < 1) & (np.abs(x[:, 1]) < 1) & (species == SPECIES["liquid"])
     return x, species, ip, ind, h, centre
 
 
@@ -29,7 +30,8 @@ def _viscous(profile):
     n = len(x)
     vol, one = np.ones(n), np.ones(n)
     u = np.zeros((n, 3))
-    u[species == 0, 0] = profile(x[species == 0, 2])
+    liquid = species == SPECIES["liquid"]
+    u[liquid, 0] = profile(x[liquid, 2])
     S, Sl, uw = np.zeros(n), np.zeros(n), np.zeros((n, 3))
     shepard_split(x, vol, species, ip, ind, h, 3, S, Sl)
     wall_velocity(x, vol, u, species, Sl, ip, ind, h, 3, uw)
@@ -62,5 +64,6 @@ def test_poiseuille_profile_takes_the_wall_shear():
     mid = centre & (x[:, 2] > 5.0) & (x[:, 2] < 8.0)
     assert np.abs(f[mid, 0] + 2.0).max() < 0.025, f[mid, 0]
     low = centre & (x[:, 2] < H / 2)
-    missing = (f[low, 0].sum() / 4 + 2.0 * H / 2) / (2.0 * H)
+    columns = centre.sum() // LAYERS
+    missing = (f[low, 0].sum() / columns + 2.0 * H / 2) / (2.0 * H)
     assert abs(missing) < 0.08, missing
