@@ -39,7 +39,10 @@ def _convert(name, text, default):
     try:
         val = ast.literal_eval(text)
     except (ValueError, SyntaxError):
-        val = text
+        try:
+            val = float(text)     # "inf", "-inf": Python's float reads them, literal_eval not
+        except ValueError:
+            val = text
     if isinstance(default, str):
         # a text setting takes the text as given ("4.41", "ppe"), or a quoted Python string
         return val if isinstance(val, str) else str(text)

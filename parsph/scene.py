@@ -178,7 +178,11 @@ class Scene:
     declares), ``checkpoint_every`` (steps, 0 = only at the end), ``checkpoint_wall`` (seconds
     of wall time, 0 = off), ``checkpoint_keep`` (how many step checkpoints to keep),
     ``progress_every`` (seconds between progress lines).
-    Decomposition: ``slab_axis`` (None = the longest axis), ``rebalance_threshold`` (0.10).
+    Decomposition: ``slab_axis`` (None = the longest axis), ``rebalance_threshold`` (0.10),
+    ``escape_distance`` (particles farther than this outside the domain on an axis that is not
+    periodic are removed, with a warning and a count, ``particles_escaped``, in the summary;
+    None, the default, is r_max where the scene declares its ``domain``, and never where it
+    does not (the domain is then only the initial particles' box); ``math.inf``: never).
     Flow (physics ``flow``): ``gravity`` (body acceleration, default 0; three numbers or a
     function of the time t returning three), ``free_surface_shepard``
     (0.95), ``free_surface_hysteresis`` (0: none; delta > 0: a free-surface row stays one
@@ -250,7 +254,7 @@ class Scene:
 
     RUN_CONTROL = ("dx", "h_over_dx", "cfl", "end_time", "max_steps", "output_every",
                    "checkpoint_every", "checkpoint_wall", "checkpoint_keep", "progress_every",
-                   "slab_axis", "rebalance_threshold", "dt", "free_surface_shepard",
+                   "slab_axis", "rebalance_threshold", "escape_distance", "dt", "free_surface_shepard",
                    "free_surface_hysteresis", "max_retries",
                    "viscosity", "wall_pressure", "wall_relaxation", "shifting",
                    "shifting_surface", "shifting_pairing", "pressure_gradient", "heat_scheme",
@@ -266,7 +270,7 @@ class Scene:
     def __init__(self, name, *, physics, dx, end_time, h_over_dx=1.2, cfl=0.25, dim=3,
                  domain=None, periodic=(), max_steps=None, output_every=None, output_fields=None,
                  checkpoint_every=0, checkpoint_wall=0.0, checkpoint_keep=2, progress_every=5.0,
-                 slab_axis=None, rebalance_threshold=0.10, dt=None, gravity=(0.0, 0.0, 0.0),
+                 slab_axis=None, rebalance_threshold=0.10, escape_distance=None, dt=None, gravity=(0.0, 0.0, 0.0),
                  free_surface_shepard=0.95, free_surface_hysteresis=0.0, max_retries=3,
                  viscosity="4.38",
                  wall_pressure="hydrostatic", wall_relaxation=0.5, shifting=0.0,
@@ -301,6 +305,7 @@ class Scene:
         self.progress_every = progress_every
         self.slab_axis = slab_axis
         self.rebalance_threshold = rebalance_threshold
+        self.escape_distance = escape_distance
         self.dt = dt
         # a body acceleration [m/s^2]: three numbers, or a function of time t -> three numbers
         self.gravity = gravity if callable(gravity) else tuple(float(g) for g in gravity)
@@ -367,6 +372,14 @@ class Scene:
     def r_max(self):
         return 2.0 * self.h  # Wendland C2 support (Eq. 4.21)
 
+    @property
+    def escape_margin(self):
+        """How far outside the domain a particle is removed (None: never); see the class doc."""
+        if self.escape_distance is None:
+            return self.r_max if self.domain is not None else None
+        e = float(self.escape_distance)
+        return e if np.isfinite(e) else None
+
     # ---- checks that need no particles
     def check(self):
         if not isinstance(self.dx, (int, float)) or not np.isfinite(self.dx) or self.dx <= 0:
@@ -396,6 +409,11 @@ class Scene:
                     raise InputError(f"domain (periodic axis {ax})",
                                      f"a period that is a multiple of dx = {self.dx:g} (so the "
                                      "lattice closes on itself)", length)
+        e = self.escape_distance
+        if e is not None and (isinstance(e, bool) or not isinstance(e, (int, float, np.integer,
+                                                                       np.floating)) or not e >= 0):
+            raise InputError("escape_distance", "None or a distance >= 0 (math.inf: never remove)",
+                             self.escape_distance)
         if self.slab_axis not in (None, 0, 1, 2):
             raise InputError("slab_axis", "None or one of 0, 1, 2", self.slab_axis)
         if not self.blocks:

@@ -238,6 +238,9 @@ class RunView:
 
 
 class Simulation:
+    #: removals of escaped particles logged one by one (with examples); later ones are counted
+    MAX_ESCAPE_WARNINGS = 5
+
     def __init__(self, prepared, comm, out_dir, quiet=False, argv=None):
         self.prep = prepared
         self.scene = prepared.scene
@@ -259,6 +262,7 @@ class Simulation:
         self.output_index = 0
         self.next_output = 0.0
         self.sigterm = False
+        self._escape_warnings = 0
         self.dt_first = None
         self.moves = any(t.moves_particles for t in self.terms)
         self.managed_layout = any(t.manages_layout for t in self.terms)
@@ -274,13 +278,14 @@ class Simulation:
         s = self.scene
         lo, hi = self.prep.domain
         self.decomp = SlabDecomposition(self.comm, lo, hi, s.periodic, s.slab_axis, s.r_max,
-                                        s.rebalance_threshold, self.timers)
+                                        s.rebalance_threshold, self.timers, s.escape_margin)
         prep = self.prep
         if prep.restart is None:
             self.particles = prep.initial_particles(self.rank, self.size)
             self.decomp.distribute(self.particles)
             self.restarted_from = None
             self.wall_before = 0.0
+            self.n_escaped = 0
         else:
             a = prep.restart_attrs
             same = a["ranks"] == self.size
@@ -297,6 +302,10 @@ class Simulation:
             # predates the attribute)
             before = a.get("wall_time_s")
             self.wall_before = None if before is None else float(before)
+            self.n_escaped = int(a.get("particles_escaped", 0))
+        # a checkpoint holds the positions after a step, before the next step removes those
+        # that left; a fresh start has none (the scene checked the domain)
+        self.n_escaped += self.decomp.take_escaped()[0]
         self.prep.generated = None  # the replicated lattice is not needed once distributed
         self.neighbours = None
         self._t_wall0 = None       # the time loop's start (run), for the checkpoints' wall time
@@ -415,6 +424,7 @@ class Simulation:
                 return dt
             except RetryStep as exc:
                 reason = str(exc)
+                self.decomp.take_escaped()   # the step is repeated: its removals count then
                 self.particles.set_owned({k: v.copy() for k, v in saved.items()})
                 self.decomp.distribute(self.particles, cuts=cuts)
                 for term, st in zip(self.terms, states):
@@ -457,7 +467,7 @@ class Simulation:
                          physics=self.scene.physics, output_index=self.output_index,
                          next_output=self.next_output if np.isfinite(self.next_output) else 1e300,
                          reason=reason, version=__version__,
-                         wall_time_s=self._wall_total(),
+                         wall_time_s=self._wall_total(), particles_escaped=self.n_escaped,
                          terms={t.name: t.state() for t in self.terms})
             write_snapshot(self.comm, path, p.owned_data(), attrs, atomic=True)
             if self.rank == 0:
@@ -533,6 +543,7 @@ class Simulation:
                     last_ckpt_wall = time.perf_counter()
                 self.dt = self.advance_with_retry(self.time_step())
                 steps_this_run += 1
+                self._report_escaped()
                 self._record_step()
                 self._monitor()
                 if self.t >= self.next_output * (1 - 1e-12):
@@ -619,6 +630,30 @@ class Simulation:
             while self.next_monitor <= t * (1 + 1e-12):
                 self.next_monitor += every
 
+    def _report_escaped(self):
+        """Count and log the particles the decomposition removed in the step just taken."""
+        count, examples = self.decomp.take_escaped()
+        if not count:
+            return
+        self.n_escaped += count
+        self.n_global -= count
+        self._escape_warnings += 1
+        if self._escape_warnings > self.MAX_ESCAPE_WARNINGS:
+            return
+        lo, hi = self.decomp.lo, self.decomp.hi
+        ex = "; ".join(
+            f"gid {e['gid']} ({SPECIES_NAMES.get(e['species'], e['species'])}) at "
+            f"({', '.join(f'{c:.4g}' for c in e['x'])}) m"
+            + (f", |u| = {np.linalg.norm(e['u']):.3g} m/s" if "u" in e else "") for e in examples)
+        self.log.warning(
+            f"step {self.step} (t = {self.t:.6g} s): {count} particle(s) left the domain "
+            f"{np.round(lo, 12).tolist()} .. {np.round(hi, 12).tolist()} by more than "
+            f"escape_distance = {self.decomp.escape:.4g} m and were removed ({self.n_escaped} "
+            f"in all, {self.n_global} left): {ex}"
+            + ("; later removals are only counted (the progress line's 'escaped', "
+               "summary.json's particles_escaped)"
+               if self._escape_warnings == self.MAX_ESCAPE_WARNINGS else ""))
+
     def _record_step(self):
         if self.rank != 0:
             return
@@ -638,6 +673,8 @@ class Simulation:
         eta = (end_time - self.t) / sim_rate if sim_rate > 0 else float("inf")
         eta_s = _hms(eta) if np.isfinite(eta) else "?"
         extra = "".join(f"  {ln}" for ln in (t.log_line() for t in self.terms) if ln)
+        if self.n_escaped:
+            extra += f"  escaped {self.n_escaped}"
         return (f"step {self.step:7d}  t = {self.t:.4e} / {end_time:.4e} s ({100 * frac:5.1f} %)  "
                 f"dt = {self.dt:.3e} s  {rate:7.2f} steps/s  ETA {eta_s}{extra}")
 
@@ -671,6 +708,7 @@ class Simulation:
             "case": s.name,
             "ranks": self.size,
             "particles": self.n_global,
+            "particles_escaped": self.n_escaped,
             "particles_by_species": species,
             "steps": self.step,
             "steps_this_run": steps_this_run,

@@ -9,6 +9,11 @@ support r_max) of its slab, periodic images included, stored after its owned par
 * :meth:`update` runs after particles moved: wraps periodic coordinates, migrates particles
   to their owners, re-balances when the imbalance exceeds the threshold (default 10 %) and
   rebuilds the ghost plan.
+* :meth:`migrate` also removes owned particles that are farther than ``escape`` (a distance,
+  None = never) outside the domain on an axis that is not periodic: such a particle has left
+  the scene (say over a wall) and, falling without limit, would set every later CFL step.  A
+  particle more than r_max outside has no neighbour inside the domain.  Every rank learns the
+  global count and a few examples (:attr:`escaped`), which the time loop reports.
 * :meth:`require` refreshes the ghost values of exactly the fields a term declares it reads
   and that are stale; :meth:`invalidate` marks fields a term wrote.  Physics code never sees
   MPI: it reads ghost values that the decomposition keeps current.
@@ -28,7 +33,7 @@ from ..timing import Timers
 
 class SlabDecomposition:
     def __init__(self, comm, lo, hi, periodic=(), axis=None, r_ghost=0.0,
-                 rebalance_threshold=0.10, timers=None):
+                 rebalance_threshold=0.10, timers=None, escape=None):
         self.comm = comm
         self.rank = comm.Get_rank()
         self.size = comm.Get_size()
@@ -40,6 +45,12 @@ class SlabDecomposition:
         self.r = float(r_ghost)
         self.threshold = float(rebalance_threshold)
         self.timers = timers or Timers()
+        self.escape = None if escape is None or not np.isfinite(escape) else float(escape)
+        self._bounded = [d for d in range(3) if d not in self.periodic]
+        #: particles removed since the last :meth:`take_escaped`: ``(count, examples)`` with the
+        #: same global count on every rank and up to ``max_examples`` ``{gid, x, species[, u]}``
+        self.escaped = (0, [])
+        self.max_examples = 3
         self.cuts = None          # P + 1 slab boundaries along self.axis
         self.version = 0          # increments whenever the ghost plan changes
         self.fresh = set()        # fields whose ghost values are current
@@ -139,8 +150,38 @@ class SlabDecomposition:
                 particles.fields[n] = particles.fields[n][:particles.n_own]
             x = particles.fields["x"]
             self.wrap(x)
+            if self.escape is not None:
+                self._remove_escaped(particles)
+                x = particles.fields["x"]
             dest = self.owner_of(x[:, self.axis])
             self._exchange_rows(particles, dest)
+
+    def _remove_escaped(self, particles):
+        """Drop owned particles beyond the domain by more than ``escape`` on a bounded axis."""
+        x = particles.fields["x"]
+        d = self._bounded
+        out = np.any((x[:, d] < self.lo[d] - self.escape) | (x[:, d] > self.hi[d] + self.escape),
+                     axis=1) if d else np.zeros(len(x), bool)
+        n_out = int(out.sum())
+        total = self.comm.allreduce(n_out, op=MPI.SUM)
+        if total == 0:
+            return
+        idx = np.nonzero(out)[0][:self.max_examples]
+        mine = [{"gid": int(particles.fields["gid"][i]), "x": x[i].tolist(),
+                 "species": int(particles.fields["species"][i]),
+                 **({"u": particles.fields["u"][i].tolist()} if "u" in particles.fields else {})}
+                for i in idx]
+        examples = [e for part in self.comm.allgather(mine) for e in part][:self.max_examples]
+        count, before = self.escaped
+        self.escaped = (count + total, (before + examples)[:self.max_examples])
+        if n_out:
+            keep = ~out
+            particles.set_owned({n: a[keep] for n, a in particles.fields.items()})
+
+    def take_escaped(self):
+        """The particles removed since the last call, ``(count, examples)``; resets them."""
+        out, self.escaped = self.escaped, (0, [])
+        return out
 
     def distribute(self, particles, cuts=None):
         """Balance (or adopt ``cuts``), migrate and build ghosts: the initial layout."""

@@ -52,6 +52,7 @@ class LinearSolver:
         PETSc = petsc()
         self.PETSc = PETSc
         self.comm = comm
+        self._mpi = comm.tompi4py() if hasattr(comm, "tompi4py") else comm   # for allreduce
         self.prefix = prefix
         self.applied = apply_defaults(prefix, defaults)
         self.ksp = PETSc.KSP().create(comm=comm)
@@ -113,8 +114,11 @@ class LinearSolver:
         fresh = (self.A is None or self.age >= self.refresh or self.skip > 0
                  or (self.fresh_its is not None and self.last_its > self.growth * max(self.fresh_its, 1)))
         self.skip = max(0, self.skip - 1)
-        if self.A is not None and self.A.getLocalSize() != A.getLocalSize():
-            self.ksp.reset()   # particles migrated: the local sizes changed, PETSc needs a reset
+        # particles migrated or were removed: the local sizes changed on some rank; the reset
+        # and the fresh build are collective, so every rank must take them together
+        resized = self.A is not None and self.A.getLocalSize() != A.getLocalSize()
+        if self.A is not None and self._mpi.allreduce(int(resized)) > 0:
+            self.ksp.reset()
             fresh = True
         t1 = time.perf_counter()
         x_start = x.copy() if not fresh else None

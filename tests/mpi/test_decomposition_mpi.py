@@ -105,3 +105,33 @@ def test_refresh_only_requested_fields():
     d.invalidate(["T"])
     d.require(p, ["T"])
     assert d.stats["refreshed_fields"]["T"] - before.get("T", 0) == 2
+
+
+@pytest.mark.mpi(min_size=2)
+@pytest.mark.timeout(300, method="thread")
+def test_escaped_particles_one_vs_two_ranks(shared_tmp):
+    """Liquid spills off a plate (tests/cases/spill.py) and leaves the domain on the right-hand
+    rank only.  With the pressure preconditioner reused (-ppe_pc_refresh 5) the rank whose row
+    count did not change must still rebuild it with the other (a collective), or the run hangs;
+    the same particles leave, at the same steps, as on one rank."""
+    from parsph.solvers.options import petsc
+    from tests.helpers import ROOT, by_gid, latest, one_and_two
+
+    opts = petsc().Options()
+    opts["ppe_pc_refresh"] = "5"
+    try:
+        s1, s2 = one_and_two(ROOT / "tests" / "cases" / "spill.py", shared_tmp,
+                             end_time=0.25)
+    finally:
+        opts.delValue("ppe_pc_refresh")
+    if MPI.COMM_WORLD.rank != 0:
+        return
+    assert s2["ranks"] == 2 and min(s2["decomposition"]["owned"]) > 0
+    assert s1["particles_escaped"] > 0
+    assert s2["particles_escaped"] == s1["particles_escaped"]
+    assert s2["steps"] == s1["steps"]
+    g1, x1 = by_gid(latest(shared_tmp, "one"), "gid", "x")
+    g2, x2 = by_gid(latest(shared_tmp, "two"), "gid", "x")
+    assert np.array_equal(g1, g2)                  # the same particles remain
+    # the solver's tolerance (rtol 1e-8) over the steps, as in test_flow_mpi
+    assert np.abs(x1 - x2).max() < 1e-6
