@@ -105,6 +105,11 @@ class Prepared:
         lo, hi = s.domain_bounds(g["x"])
         lines.append(f"  domain = {np.round(lo, 12).tolist()} .. {np.round(hi, 12).tolist()}, "
                      f"periodic axes = {list(s.periodic) or 'none'}")
+        e = s.escape_margin
+        lines.append("  particles that leave the domain: " + (
+            f"removed beyond {e:g} m outside it (escape_distance)" if e is not None else
+            "kept (escape_distance" + (" = inf)" if s.domain is not None else
+                                        "; the scene declares no domain)")))
         n = len(g["x"])
         lines.append(f"  particles = {n}")
         for sid, name in SPECIES_NAMES.items():

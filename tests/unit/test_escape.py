@@ -77,3 +77,14 @@ def test_bad_escape_distance(bad, tmp_path):
     with pytest.raises(InputError, match="escape_distance"):
         run_case(CASE, MPI.COMM_SELF, out=str(tmp_path / "b"), sets={"escape_distance": bad},
                  max_steps=1)
+
+
+@pytest.mark.parametrize("sets, line", [
+    ({}, "removed beyond 0.12 m outside it"),
+    ({"escape_distance": 0.3}, "removed beyond 0.3 m outside it"),
+    ({"escape_distance": math.inf}, "kept (escape_distance = inf)")])
+def test_info_says_what_happens_to_escaping_particles(sets, line):
+    from parsph.api import prepare_case
+
+    text = prepare_case(CASE, MPI.COMM_SELF, sets=sets).describe()
+    assert "particles that leave the domain: " + line in text
