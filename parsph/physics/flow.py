@@ -512,8 +512,11 @@ class IncompressibleFlow(Term):
         if self.shifting > 0 and self.shifting_surface == "tangential":
             # the liquid normals of the tangential shift (their ghosts are smoothed over)
             self.fields = dict(type(self).fields, shift_n=(np.float64, 3))
-        if self.stress_form:      # sigma L of the liquid pairs' stress divergence
-            self.fields = dict(self.fields, visc_stress=(np.float64, 9))
+        if self.stress_form:      # sigma L of the stress divergence, the walls' odd image
+            self.fields = dict(self.fields, visc_stress=(np.float64, 9),
+                               wall_depth=(np.float64, 1), wall_normal=(np.float64, 3),
+                               wall_imaged=(np.int8, 1))
+        self._wall_geometry = None
         if self._held():          # the rows' classification and the last step's free surface
             self.fields = dict(self.fields, shepard_row=(np.float64, 1),
                                free_surface=(np.int8, 1))
@@ -572,6 +575,10 @@ class IncompressibleFlow(Term):
         self.sets_p_o = self.sets_p_o or bool(getattr(term, "sets_outer_pressure", False))
 
     def initialise(self, particles, scene):
+        if self._wall_geometry is not None:      # by gid: the index in the generated lattice
+            gid = particles.owned("gid")
+            particles.owned("wall_depth")[:] = self._wall_geometry[0][gid]
+            particles.owned("wall_normal")[:] = self._wall_geometry[1][gid]
         blocks = particles.owned("block")
         for bi, b in enumerate(scene.blocks):
             sel = blocks == bi
@@ -619,6 +626,14 @@ class IncompressibleFlow(Term):
         if self.g.shape != (3,) or not np.all(np.isfinite(self.g)):
             raise InputError("gravity", "three finite components (or a function of t giving "
                              "them)", tuple(np.ravel(self.g)))
+        if self.stress_form:
+            from .wall_image import wall_geometry
+
+            try:
+                self._wall_geometry = wall_geometry(scene, generated)
+            except ValueError as exc:
+                raise InputError("viscosity", "'stress' with particles on the scene's lattice "
+                                 "(the walls' depth comes from it)", str(exc)) from exc
         self._check_petsc_options()
 
     def _check_petsc_options(self):
@@ -697,16 +712,13 @@ class IncompressibleFlow(Term):
                       nb.indices, h, dim, p["u_wall"][:n])
         ctx.refresh(["u_wall"])
         acc = np.empty((n, 3))
-        viscous_accel(p["x"], p["vol"], p["rho"], p["eta"], p["u"], p["u_wall"], p["species"],
-                      p["shepard"], self.thr, self.numerical_density, not self.stress_form,
-                      nb.indptr, nb.indices, h, dim, acc)
-        if self.stress_form:
+        if not self.stress_form:
+            viscous_accel(p["x"], p["vol"], p["rho"], p["eta"], p["u"], p["u_wall"],
+                          p["species"], p["shepard"], self.thr, self.numerical_density, True,
+                          nb.indptr, nb.indices, h, dim, acc)
+        else:
             with ctx.timers("viscous_stress"):     # its own timer (also inside "flow")
-                viscous_stress(p["x"], p["vol"], p["eta"], p["u"], p["species"], nb.indptr,
-                               nb.indices, h, dim, p["visc_stress"][:n])
-                ctx.refresh(["visc_stress"])
-                stress_divergence(p["x"], p["vol"], p["rho"], p["species"], p["visc_stress"],
-                                  nb.indptr, nb.indices, h, dim, acc)
+                self._stress_form(ctx, p, nb, n, h, dim, acc)
         acc_visc = acc.copy() if self.budget else None
         if self.interface_terms:
             p.owned("p_ext")[:] = 0.0
@@ -786,6 +798,30 @@ class IncompressibleFlow(Term):
         self.a_max = max(float(np.linalg.norm(self.g)), ctx.reduce.max(local))
         if not np.all(np.isfinite(sol)):
             raise SimulationError("the pressure solution is not finite")
+
+    def _stress_form(self, ctx, p, nb, n, h, dim, acc):
+        """The viscous acceleration of ``viscosity="stress"``: the stress divergence over the
+        liquid and the wall particles that carry the odd image of its velocity
+        (:mod:`parsph.physics.wall_image`); the Morris sum 4.38 with u~ over the other
+        non-liquid neighbours (solid particles, walls out of the liquid's reach)."""
+        from .wall_image import wall_image
+
+        wall_image(p["x"], p["vol"], p["u"], p["species"], p["wall_depth"], p["wall_normal"],
+                   nb.indptr, nb.indices, h, dim, self.dx, p["u_wall"][:n],
+                   p["wall_imaged"][:n])
+        ctx.refresh(["u_wall", "wall_imaged"])
+        imaged = p["wall_imaged"] == 1
+        # the imaged walls join the liquid in the stress form and leave the Morris sum
+        sp = np.where(imaged, np.int8(LIQUID), p["species"]).astype(np.int8)
+        u_mix = np.where(imaged[:, None], p["u_wall"], p["u"])
+        viscous_accel(p["x"], p["vol"], p["rho"], p["eta"], p["u"], p["u_wall"], sp,
+                      p["shepard"], self.thr, self.numerical_density, False,
+                      nb.indptr, nb.indices, h, dim, acc)
+        viscous_stress(p["x"], p["vol"], p["eta"], u_mix, sp, nb.indptr, nb.indices, h, dim,
+                       p["visc_stress"][:n])
+        ctx.refresh(["visc_stress"])
+        stress_divergence(p["x"], p["vol"], p["rho"], sp, p["visc_stress"], nb.indptr,
+                          nb.indices, h, dim, acc)
 
     def _add_work(self, ctx, p, liquid, dt, a_visc, a_int, a_p):
         """The step's work of each acceleration, m_a u_mid,a . a dt summed over the liquid with

@@ -1,14 +1,19 @@
-"""The no-slip wall of Eqs. 4.70-4.71 under the viscous term 4.38, on a static lattice slab.
+"""The no-slip wall under the viscous terms, on a static lattice slab.
 
 Liquid layers at z = (k + 1/2) dx over four wall layers at z < 0 (h = 2 dx, support 4 dx),
 eta = rho = dx = 1, wide enough in x and y that the centre column's neighbours' neighbours
-do not reach the sides.  The wall particles take Adami's velocity u~ = 2 u_w - (1/S^l)
-sum_l V_l u_l W (4.71) and the Morris sum (4.38) runs over liquid and wall neighbours.
+do not reach the sides.  For the thesis's 4.38 the wall particles take Adami's velocity
+u~ = 2 u_w - (1/S^l) sum_l V_l u_l W (4.71) and the Morris sum runs over liquid and wall
+neighbours.  For the stress form (``viscosity="stress"``) the wall particles within the
+liquid's reach carry the odd image of its velocity (:mod:`parsph.physics.wall_image`) and join
+the stress divergence.
 """
 import numpy as np
 
 from parsph.kernels import SUPPORT, build_neighbours
-from parsph.physics.flow import shepard_split, viscous_accel, wall_velocity
+from parsph.physics.flow import (shepard_split, stress_divergence, viscous_accel,
+                                 viscous_stress, wall_velocity)
+from parsph.physics.wall_image import wall_image
 from parsph.scene import SPECIES
 
 LAYERS, H = 16, 16.0
@@ -67,3 +72,105 @@ def test_poiseuille_profile_takes_the_wall_shear():
     columns = centre.sum() // LAYERS
     missing = (f[low, 0].sum() / columns + 2.0 * H / 2) / (2.0 * H)
     assert abs(missing) < 0.08, missing
+
+
+def _stress_form(profile, image=True):
+    """The stress form's acceleration on the slab, the walls at their odd image (as
+    ``Flow._stress_form``; the slab's depths and normals are exact: d = -z, n = e_z), or, with
+    ``image=False``, as it was before 2026-12-25: the liquid pairs' stress divergence plus the
+    Morris sum over wall neighbours at u~."""
+    x, species, ip, ind, h, centre = _slab()
+    n = len(x)
+    one = np.ones(n)
+    u = np.zeros((n, 3))
+    liquid = species == SPECIES["liquid"]
+    u[liquid, 0] = profile(x[liquid, 2])
+    S, Sl, uw = np.zeros(n), np.zeros(n), np.zeros((n, 3))
+    shepard_split(x, one, species, ip, ind, h, 3, S, Sl)
+    wall_velocity(x, one, u, species, Sl, ip, ind, h, 3, uw)
+    imaged = np.zeros(n, np.int8)
+    if image:
+        depth = np.where(liquid, 0.0, -x[:, 2])
+        normal = np.zeros((n, 3))
+        normal[~liquid, 2] = 1.0
+        wall_image(x, one, u, species, depth, normal, ip, ind, h, 3, 1.0, uw, imaged)
+    im = imaged == 1
+    sp = np.where(im, SPECIES["liquid"], species).astype(np.int8)
+    u_mix = np.where(im[:, None], uw, u)
+    f, M = np.zeros((n, 3)), np.zeros((n, 9))
+    viscous_accel(x, one, one, one, u, uw, sp, S, 0.95, False, False, ip, ind, h, 3, f)
+    viscous_stress(x, one, one, u_mix, sp, ip, ind, h, 3, M)
+    stress_divergence(x, one, one, sp, M, ip, ind, h, 3, f)
+    return x, f, centre, uw, im
+
+
+def test_wall_image_is_the_odd_image_of_a_shear():
+    """u_x = z: the image at depth d is -d on every wall layer the liquid reaches (three of
+    the four: the fourth, 3.5 dx deep, is 4 dx = r_max from the first liquid layer); Adami's
+    u~ there is -0.73 / -0.55 / -0.50 (minus the mean height of each layer's liquid
+    neighbours)."""
+    x, f, centre, uw, im = _stress_form(lambda z: z)
+    col = (np.abs(x[:, 0]) < 1) & (np.abs(x[:, 1]) < 1) & (x[:, 2] < 0)
+    assert im[col & (x[:, 2] > -3)].all() and not im[col & (x[:, 2] < -3)].any()
+    sel = col & im
+    assert np.abs(uw[sel, 0] - x[sel, 2]).max() < 1e-12
+
+
+def test_stress_form_with_the_wall_image_is_consistent():
+    """Couette (u_x = z): the force on the layers next to the wall should vanish; with the
+    image it is -0.076 / -0.012 on the first two (the fourth wall layer has no image, and the
+    third's correction matrix L misses it; with the exact image on all four layers -0.012 /
+    -0.001), where the stress form before (walls in the Morris sum at u~) left +0.49 / -0.16.
+    Poiseuille (u_x = z (2H - z)): the lower half takes the wall shear 4.25 % too large, the
+    first layer -3.54 where -2 is exact, the layers from 5 dx up -2.000 (before: the Morris
+    wall pairs on top of a traction-free stress, the first layer at +12.4).  Bounds: 0.1 and
+    7 % (4.38 with u~: 0.043 and 5.8 % short), 0.025 in the bulk as for 4.38."""
+    x, f, centre, _, _ = _stress_form(lambda z: z)
+    low = centre & (x[:, 2] < 4.0)
+    assert np.abs(f[low, 0]).max() < 0.1, f[low, 0]
+    assert np.abs(f[low, 1:]).max() < 1e-9
+    x, f, centre, _, _ = _stress_form(lambda z: z * (2 * H - z))
+    low = centre & (x[:, 2] < H / 2)
+    columns = centre.sum() // LAYERS
+    missing = (f[low, 0].sum() / columns + 2.0 * H / 2) / (2.0 * H)
+    assert abs(missing) < 0.07, missing
+    mid = centre & (x[:, 2] > 5.0) & (x[:, 2] < 8.0)
+    assert np.abs(f[mid, 0] + 2.0).max() < 0.025, f[mid, 0]
+
+
+def test_stress_form_without_the_image_fails_the_bounds():
+    """The check above can fail: the stress form as it was leaves +0.49 next to the wall."""
+    x, f, centre, _, _ = _stress_form(lambda z: z, image=False)
+    low = centre & (x[:, 2] < 4.0)
+    assert np.abs(f[low, 0]).max() > 0.4
+
+
+def test_wall_geometry_of_the_marangoni_cavity():
+    """Depth and normal from the lattice (``wall_geometry``) in the cavity at L/dx = 24: a
+    floor 4 layers deep, side walls 4 dx thick standing 2 dx above the 3-dx liquid, periodic
+    in y.  Under the middle the floor's layers are 0.5-3.5 dx deep with the normal +z; the
+    side walls' inner layer at mid-height faces the liquid (+x on the left, -x on the right);
+    the periodic axis has no face (no normal has a y component)."""
+    from mpi4py import MPI
+
+    from parsph.api import prepare_case
+    from parsph.physics.wall_image import wall_geometry
+    from tests.helpers import ROOT
+
+    prep = prepare_case(ROOT / "cases" / "validation" / "marangoni_cavity.py", MPI.COMM_SELF,
+                        sets={"L_over_dx": 24, "ny": 8, "viscosity": "stress"})
+    s, g = prep.scene, prep.generated
+    dx = s.dx
+    depth, normal = wall_geometry(s, g)
+    x = g["x"] / dx
+    wall = g["species"] == SPECIES["wall"]
+    assert np.all(depth[~wall] == 0) and np.all(normal[~wall] == 0)
+    floor = wall & (np.abs(x[:, 0] - 12) < 1) & (x[:, 2] < 0)
+    assert np.allclose(depth[floor] / dx, -x[floor, 2], atol=1e-9)
+    assert np.allclose(normal[floor], [0, 0, 1])
+    left = wall & (np.abs(x[:, 0] + 0.5) < 1e-6) & (np.abs(x[:, 2] - 1.5) < 1e-6)
+    right = wall & (np.abs(x[:, 0] - 24.5) < 1e-6) & (np.abs(x[:, 2] - 1.5) < 1e-6)
+    assert left.sum() == right.sum() == 8
+    assert np.allclose(depth[left | right] / dx, 0.5)
+    assert np.allclose(normal[left], [1, 0, 0]) and np.allclose(normal[right], [-1, 0, 0])
+    assert np.abs(normal[wall, 1]).max() == 0.0

@@ -1,0 +1,112 @@
+"""The odd image of the liquid's velocity in a no-slip wall, for the viscous stress form.
+
+The stress form (``viscosity="stress"``, docs/flow.md) takes the divergence of the Newtonian
+stress sigma = eta (G + G^T) between particles.  Next to a wall it needs the wall particles'
+velocity to continue the liquid's velocity field through the face, so that the wall
+particles carry the stress the liquid has there.  Adami's u~ (Eq. 4.71) does not: for a shear
+u = gamma z it gives every wall particle -gamma zbar, with zbar the mean height of its liquid
+neighbours over the face, where the continuation (the odd image about the face) is
+-gamma d_b at the wall particle's depth d_b (docs/flow.md, "The stress form next to a no-slip
+wall").
+
+* :func:`wall_geometry`: each wall particle's depth d_b below the wall's face and the face's
+  unit normal n_b (out of the wall), once at the start from the generated lattice: a Euclidean
+  distance transform of the grid of wall sites gives each the distance to the nearest site
+  that is not wall, whose direction is n_b; d_b is that distance less dx/2 (the face lies
+  half a spacing beyond the last wall layer).  Exact for a flat lattice wall; at an edge or a
+  corner the nearest free site is along one of the faces.  The outside of the domain counts as
+  wall (a wall's outer side is no face), a periodic axis wraps.
+* :func:`wall_image`: u_img = u_w - (d_b / dbar_b) (ubar_b - u_w), with ubar_b the Shepard mean
+  of the liquid neighbours' velocity (Adami's, Eq. 4.71: u~ = 2 u_w - ubar) and dbar_b their
+  mean height over the face, sum W ((x_a - x_b) . n_b) / sum W - d_b.  It is the odd image of
+  any linear velocity field (u~ is the case d_b = dbar_b).  Wall particles without liquid
+  neighbours get no image and take no part in the stress form.
+
+Not in the thesis (its walls take u~ in the sum 4.38, which the default viscosity keeps).
+"""
+import numpy as np
+
+from ..jit import njit, prange
+from ..kernels.wendland import alpha, separation, w
+from ..scene import SPECIES
+
+WALL = SPECIES["wall"]
+LIQUID = SPECIES["liquid"]
+
+
+def wall_geometry(scene, generated):
+    """(depth, normal) of every generated particle: d_b [m] and the unit n_b for wall
+    particles, 0 elsewhere (see the module's doc)."""
+    from scipy.ndimage import distance_transform_edt
+
+    x = generated["x"]
+    species = generated["species"]
+    n = len(x)
+    depth = np.zeros(n)
+    normal = np.zeros((n, 3))
+    wall = species == WALL
+    if not wall.any():
+        return depth, normal
+    dx = float(scene.dx)
+    origin = np.asarray(scene.lattice_origin(), float)
+    f = (x - origin) / dx - 0.5
+    idx = np.rint(f).astype(np.int64)
+    if np.abs(f - idx).max() > 1e-6:
+        raise ValueError("wall_geometry: particles off the scene's lattice")
+    dlo, dhi = scene.domain_bounds(x)     # the grid spans the domain: its empty sites are free
+    lo = np.minimum(np.floor((dlo - origin) / dx + 1e-9).astype(np.int64), idx.min(axis=0))
+    top = np.maximum(np.ceil((dhi - origin) / dx - 1e-9).astype(np.int64), idx.max(axis=0) + 1)
+    shape = top - lo
+    idx -= lo
+    grid = np.zeros(tuple(shape), bool)
+    grid[tuple(idx[wall].T)] = True
+    reach = int(np.ceil(scene.r_max / dx)) + 2       # only depths within r_max matter
+    per = set(scene.periodic)
+    grid = np.pad(grid, [(reach, reach) if ax in per else (0, 0) for ax in range(3)], mode="wrap")
+    padded = np.pad(grid, [(0, 0) if ax in per else (reach, reach) for ax in range(3)],
+                    constant_values=True)            # outside the domain: wall
+    dist, inds = distance_transform_edt(padded, return_indices=True)
+    c = tuple((idx[wall] + reach).T)
+    depth[wall] = dist[c] * dx - 0.5 * dx
+    near = np.stack([inds[k][c] for k in range(3)], axis=1) - (idx[wall] + reach)
+    length = np.linalg.norm(near, axis=1)
+    normal[wall] = near / np.maximum(length, 1e-300)[:, None]
+    return depth, normal
+
+
+@njit(parallel=True)
+def wall_image(x, vol, u, species, depth, normal, indptr, indices, h, dim, dx, out, imaged):
+    """The odd image u_img of the module's doc for wall particles with liquid neighbours
+    (``imaged`` = 1), written into ``out``; elsewhere ``out`` is left as it is and imaged = 0."""
+    n = indptr.shape[0] - 1
+    a = alpha(h, dim)
+    for i in prange(n):
+        imaged[i] = 0
+        if species[i] != WALL:
+            continue
+        sw = 0.0
+        s0 = 0.0
+        s1 = 0.0
+        s2 = 0.0
+        sd = 0.0
+        for p in range(indptr[i], indptr[i + 1]):
+            j = indices[p]
+            if species[j] != LIQUID:
+                continue
+            d0, d1, d2, r = separation(x, i, j)      # x_i - x_j
+            wij = vol[j] * w(r, h, a)
+            if wij <= 0.0:
+                continue
+            sw += wij
+            s0 += wij * u[j, 0]
+            s1 += wij * u[j, 1]
+            s2 += wij * u[j, 2]
+            sd += wij * -(d0 * normal[i, 0] + d1 * normal[i, 1] + d2 * normal[i, 2])
+        if sw <= 1e-3:            # as Adami's u~ (WALL_SHEPARD): no liquid within reach
+            continue
+        dbar = max(sd / sw - depth[i], 0.25 * dx)     # the liquid's mean height over the face
+        k = depth[i] / dbar
+        out[i, 0] = u[i, 0] - k * (s0 / sw - u[i, 0])
+        out[i, 1] = u[i, 1] - k * (s1 / sw - u[i, 1])
+        out[i, 2] = u[i, 2] - k * (s2 / sw - u[i, 2])
+        imaged[i] = 1
