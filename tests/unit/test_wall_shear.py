@@ -30,18 +30,24 @@ def _slab(walls=4, half=9, h=2.0):
     return x, species, ip, ind, h, centre
 
 
-def _viscous(profile):
+def _flow(profile):
+    """The slab with u_x = profile(z) in the liquid, its Shepard sum S and the walls' u~."""
     x, species, ip, ind, h, centre = _slab()
     n = len(x)
-    vol, one = np.ones(n), np.ones(n)
+    one = np.ones(n)
     u = np.zeros((n, 3))
     liquid = species == SPECIES["liquid"]
     u[liquid, 0] = profile(x[liquid, 2])
     S, Sl, uw = np.zeros(n), np.zeros(n), np.zeros((n, 3))
-    shepard_split(x, vol, species, ip, ind, h, 3, S, Sl)
-    wall_velocity(x, vol, u, species, Sl, ip, ind, h, 3, uw)
-    f = np.zeros((n, 3))
-    viscous_accel(x, vol, one, one, u, uw, species, S, 0.95, False, True, ip, ind, h, 3, f)
+    shepard_split(x, one, species, ip, ind, h, 3, S, Sl)
+    wall_velocity(x, one, u, species, Sl, ip, ind, h, 3, uw)
+    return x, species, ip, ind, h, centre, one, u, S, uw
+
+
+def _viscous(profile):
+    x, species, ip, ind, h, centre, one, u, S, uw = _flow(profile)
+    f = np.zeros((len(x), 3))
+    viscous_accel(x, one, one, one, u, uw, species, S, 0.95, False, True, ip, ind, h, 3, f)
     return x, f, centre
 
 
@@ -79,15 +85,9 @@ def _stress_form(profile, image=True):
     ``Flow._stress_form``; the slab's depths and normals are exact: d = -z, n = e_z), or, with
     ``image=False``, as it was before 2026-12-25: the liquid pairs' stress divergence plus the
     Morris sum over wall neighbours at u~."""
-    x, species, ip, ind, h, centre = _slab()
+    x, species, ip, ind, h, centre, one, u, S, uw = _flow(profile)
     n = len(x)
-    one = np.ones(n)
-    u = np.zeros((n, 3))
     liquid = species == SPECIES["liquid"]
-    u[liquid, 0] = profile(x[liquid, 2])
-    S, Sl, uw = np.zeros(n), np.zeros(n), np.zeros((n, 3))
-    shepard_split(x, one, species, ip, ind, h, 3, S, Sl)
-    wall_velocity(x, one, u, species, Sl, ip, ind, h, 3, uw)
     imaged = np.zeros(n, np.int8)
     if image:
         depth = np.where(liquid, 0.0, -x[:, 2])
