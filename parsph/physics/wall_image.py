@@ -14,7 +14,7 @@ wall").
   distance transform of the grid of wall sites gives each the distance to the nearest site
   that is not wall, whose direction is n_b; d_b is that distance less dx/2 (the face lies
   half a spacing beyond the last wall layer).  Exact for a flat lattice wall; at an edge or a
-  corner the nearest free site is along one of the faces.  The outside of the domain counts as
+  corner the nearest free site may lie on the diagonal.  The outside of the domain counts as
   wall (a wall's outer side is no face), a periodic axis wraps.
 * :func:`wall_image`: u_img = u_w - (d_b / dbar_b) (ubar_b - u_w), with ubar_b the Shepard mean
   of the liquid neighbours' velocity (Adami's, Eq. 4.71: u~ = 2 u_w - ubar) and dbar_b their
