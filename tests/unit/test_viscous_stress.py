@@ -6,12 +6,13 @@ symmetric: the corrected velocity gradient is exact for a linear field on any ar
 adjoint of that gradient, so its work is exactly minus the dissipation sum_a V_a sigma_a : E.
 """
 import numpy as np
+import pytest
 from mpi4py import MPI
 
 from parsph.api import prepare_case
 from parsph.kernels import SUPPORT, build_neighbours
 from parsph.physics.flow import stress_divergence, viscous_stress
-from tests.helpers import ROOT
+from tests.helpers import ROOT, load_benchmark
 
 E = np.array([[2.0, 0.3, 0.0], [0.1, -1.0, 0.2], [0.0, 0.4, -1.0]])    # trace 0
 
@@ -71,3 +72,21 @@ def test_stress_form_allocates_its_field_only_when_declared():
     for form in ("4.38", "stress"):
         prep = prepare_case(osc, MPI.COMM_SELF, sets={"resolution": 4.0, "viscosity": form})
         assert ("visc_stress" in prep.initial_particles(0, 1).fields) == (form == "stress")
+
+
+def test_static_marangoni_column_with_the_morris_sum():
+    """The steady profile of a static lattice column of 10 layers under a surface shear
+    (benchmarks/viscous_static_column.py): 4.38 gives it to 4.4 % (the top layer 1.24 times too
+    fast, the truncated support transmitting too little shear); bound 6 %, while 20 layers
+    give 1.2 %.  The smallest eigenvalue of its operator is 0.024 eta/(rho dx^2)."""
+    r = load_benchmark("viscous_static_column").study(10, "4.38")
+    assert r["error"] < 0.06 and r["eig_min"] > 0.01
+
+
+@pytest.mark.xfail(strict=True, reason="the stress form's two first-derivative passes do not "
+                   "see a velocity alternating from layer to layer: its steady column is that "
+                   "zig-zag (187 % at 10 layers, 295 % at 20; smallest eigenvalue 0.00088 "
+                   "at 10), docs/flow.md")
+def test_static_marangoni_column_with_the_stress_form():
+    r = load_benchmark("viscous_static_column").study(10, "stress")
+    assert r["error"] < 0.1

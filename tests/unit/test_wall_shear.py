@@ -10,22 +10,19 @@ the stress divergence.
 """
 import numpy as np
 
-from parsph.kernels import SUPPORT, build_neighbours
 from parsph.physics.flow import (shepard_split, stress_divergence, viscous_accel,
                                  viscous_stress, wall_velocity)
 from parsph.physics.wall_image import wall_image
 from parsph.scene import SPECIES
+from tests.helpers import load_benchmark
 
 LAYERS, H = 16, 16.0
 
 
 def _slab(walls=4, half=9, h=2.0):
-    g = np.arange(-half, half) + 0.5
-    X, Y = np.meshgrid(g, g, indexing="ij")
-    z = np.r_[np.arange(LAYERS) + 0.5, -(np.arange(walls) + 0.5)]
-    x = np.concatenate([np.c_[X.ravel(), Y.ravel(), np.full(X.size, zk)] for zk in z])
-    species = np.where(x[:, 2] > 0, SPECIES["liquid"], SPECIES["wall"]).astype(np.int8)
-    ip, ind = build_neighbours(x, len(x), SUPPORT * h)
+    """The lattice slab (benchmarks/viscous_static_column.py's column) and its centre column."""
+    x, species, ip, ind, h = load_benchmark("viscous_static_column").column(LAYERS, walls,
+                                                                             half, h)
     centre = (np.abs(x[:, 0]) < 1) & (np.abs(x[:, 1]) < 1) & (species == SPECIES["liquid"])
     return x, species, ip, ind, h, centre
 
