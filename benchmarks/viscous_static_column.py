@@ -19,7 +19,8 @@ and the smallest |eigenvalue| of A, in eta / (rho dx^2).
 Operators: "4.38" (the Morris sum, walls at Adami's u~), "4.41" (the same divided by S_a S_b
 at the free surface), "stress" (``viscosity="stress"``: the stress divergence with the walls
 at their odd image, parsph/physics/wall_image.py) and "stress_u~" (the stress divergence of
-the liquid pairs with the walls in the Morris sum at u~, the stress form before 2026-12-25).
+the liquid pairs with the walls in the Morris sum at u~, the stress form before 2026-12-25);
+"stress:C" is the blend (1 - C) stress + C 4.38 of ``stress_blend = C``.
 docs/flow.md ("The stress form on a static column") has the table and what it shows.
 """
 import argparse
@@ -82,6 +83,9 @@ def acceleration(form, x, species, ip, ind, h, u):
 
 def operator(form, H):
     """A[k, j]: the mean x-acceleration of the centre column's layer k for u_x = 1 on layer j."""
+    if form.startswith("stress:"):                  # the blend of stress_blend = c
+        c = float(form.split(":")[1])
+        return (1.0 - c) * operator("stress", H) + c * operator("4.38", H)
     x, species, ip, ind, h = column(H)
     liquid = species == 0
     centre = (np.abs(x[:, 0]) < 1) & (np.abs(x[:, 1]) < 1) & liquid
@@ -124,7 +128,8 @@ def study(H, form):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--heights", type=int, nargs="+", default=[3, 5, 10, 20])
-    ap.add_argument("--forms", nargs="+", default=list(FORMS), choices=FORMS)
+    ap.add_argument("--forms", nargs="+", default=list(FORMS),
+                    help=f"among {', '.join(FORMS)}, or stress:C (the blend of stress_blend = C)")
     ap.add_argument("--profiles", action="store_true", help="print the layers' velocities")
     a = ap.parse_args(argv)
     print("| H/dx | " + " | ".join(f"{f}: error, u_top/u_exact, min |eig|" for f in a.forms)

@@ -500,6 +500,7 @@ class IncompressibleFlow(Term):
         self.viscosity = str(getattr(scene, "viscosity", "4.38"))
         self.numerical_density = self.viscosity == "4.41"
         self.stress_form = self.viscosity == "stress"
+        self.stress_blend = getattr(scene, "stress_blend", 0.0)
         self.beta0 = lattice_beta(scene.h_over_dx, float(scene.dx), scene.dim)
         self.s_lattice = lattice_shepard(scene.h_over_dx)
         self.s_ref = self.s_lattice + 0.01
@@ -626,6 +627,13 @@ class IncompressibleFlow(Term):
         if self.g.shape != (3,) or not np.all(np.isfinite(self.g)):
             raise InputError("gravity", "three finite components (or a function of t giving "
                              "them)", tuple(np.ravel(self.g)))
+        c = self.stress_blend
+        if isinstance(c, bool) or not isinstance(c, (int, float)) or not 0.0 <= c <= 1.0:
+            raise InputError("stress_blend", "a share in [0, 1] of the Morris sum 4.38 mixed "
+                             "into the stress form", repr(c))
+        if c > 0 and not self.stress_form:
+            raise InputError("stress_blend", "0 unless viscosity = 'stress' (it blends the "
+                             "stress form with 4.38)", repr(c))
         if self.stress_form:
             from .wall_image import wall_geometry
 
@@ -719,6 +727,17 @@ class IncompressibleFlow(Term):
         else:
             with ctx.timers("viscous_stress"):     # its own timer (also inside "flow")
                 self._stress_form(ctx, p, nb, n, h, dim, acc)
+            c = float(self.stress_blend)
+            if c > 0.0:            # (1 - c) stress form + c 4.38 (docs/flow.md, a zig-zag)
+                morris = np.empty((n, 3))
+                wall_velocity(p["x"], p["vol"], p["u"], p["species"], p["shepard_l"],
+                              nb.indptr, nb.indices, h, dim, p["u_wall"][:n])
+                ctx.refresh(["u_wall"])
+                viscous_accel(p["x"], p["vol"], p["rho"], p["eta"], p["u"], p["u_wall"],
+                              p["species"], p["shepard"], self.thr, self.numerical_density,
+                              True, nb.indptr, nb.indices, h, dim, morris)
+                acc *= 1.0 - c
+                acc += c * morris
         acc_visc = acc.copy() if self.budget else None
         if self.interface_terms:
             p.owned("p_ext")[:] = 0.0

@@ -90,3 +90,24 @@ def test_static_marangoni_column_with_the_morris_sum():
 def test_static_marangoni_column_with_the_stress_form():
     r = load_benchmark("viscous_static_column").study(10, "stress")
     assert r["error"] < 0.1
+
+
+def test_static_column_with_the_blend():
+    """Half the Morris sum (``stress_blend=0.5``) damps the zig-zag: 3.2 % at 10 layers and
+    0.8 % at 20, the top layer 1.09 / 1.02 times the exact speed (4.38 alone: 4.4 % / 1.2 %,
+    1.24 / 1.12).  Bounds halfway to 4.38's errors."""
+    b = load_benchmark("viscous_static_column")
+    r10, r20 = b.study(10, "stress:0.5"), b.study(20, "stress:0.5")
+    assert r10["error"] < 0.038 and r20["error"] < 0.01
+    assert r10["eig_min"] > 0.01
+
+
+@pytest.mark.parametrize("sets", [{"viscosity": "stress", "stress_blend": 1.5},
+                                  {"viscosity": "stress", "stress_blend": -0.1},
+                                  {"viscosity": "4.38", "stress_blend": 0.5}])
+def test_bad_stress_blend(sets):
+    from parsph.errors import InputError
+
+    osc = ROOT / "cases" / "validation" / "drop_oscillation.py"
+    with pytest.raises(InputError, match="stress_blend"):
+        prepare_case(osc, MPI.COMM_SELF, sets=dict(sets, resolution=4.0))
