@@ -725,17 +725,16 @@ class IncompressibleFlow(Term):
                           p["species"], p["shepard"], self.thr, self.numerical_density, True,
                           nb.indptr, nb.indices, h, dim, acc)
         else:
-            with ctx.timers("viscous_stress"):     # its own timer (also inside "flow")
-                self._stress_form(ctx, p, nb, n, h, dim, acc)
             c = float(self.stress_blend)
-            if c > 0.0:            # (1 - c) stress form + c 4.38 (docs/flow.md, a zig-zag)
+            if c > 0.0:     # (1 - c) stress form + c 4.38 (docs/flow.md, a zig-zag); 4.38
+                # first, while u_wall holds u~ (the stress form writes the walls' image there)
                 morris = np.empty((n, 3))
-                wall_velocity(p["x"], p["vol"], p["u"], p["species"], p["shepard_l"],
-                              nb.indptr, nb.indices, h, dim, p["u_wall"][:n])
-                ctx.refresh(["u_wall"])
                 viscous_accel(p["x"], p["vol"], p["rho"], p["eta"], p["u"], p["u_wall"],
                               p["species"], p["shepard"], self.thr, self.numerical_density,
                               True, nb.indptr, nb.indices, h, dim, morris)
+            with ctx.timers("viscous_stress"):     # its own timer (also inside "flow")
+                self._stress_form(ctx, p, nb, n, h, dim, acc)
+            if c > 0.0:
                 acc *= 1.0 - c
                 acc += c * morris
         acc_visc = acc.copy() if self.budget else None

@@ -116,8 +116,8 @@ class LinearSolver:
         self.skip = max(0, self.skip - 1)
         # particles migrated or were removed: the local sizes changed on some rank; the reset
         # and the fresh build are collective, so every rank must take them together
-        resized = self.A is not None and self.A.getLocalSize() != A.getLocalSize()
-        if self.A is not None and self._mpi.allreduce(int(resized)) > 0:
+        if self.A is not None and self._mpi.allreduce(
+                int(self.A.getLocalSize() != A.getLocalSize())) > 0:
             self.ksp.reset()
             fresh = True
         t1 = time.perf_counter()
