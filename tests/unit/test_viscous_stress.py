@@ -71,7 +71,10 @@ def test_stress_form_allocates_its_field_only_when_declared():
     osc = ROOT / "cases" / "validation" / "drop_oscillation.py"
     for form in ("4.38", "stress"):
         prep = prepare_case(osc, MPI.COMM_SELF, sets={"resolution": 4.0, "viscosity": form})
-        assert ("visc_stress" in prep.initial_particles(0, 1).fields) == (form == "stress")
+        fields = prep.initial_particles(0, 1).fields
+        for name in ("visc_stress", "wall_depth", "wall_normal", "wall_imaged"):
+            assert (name in fields) == (form == "stress"), name
+        assert (prep.terms[0]._wall_geometry is not None) == (form == "stress")
 
 
 def test_static_marangoni_column_with_the_morris_sum():
