@@ -1,6 +1,6 @@
 """The discrete steady Marangoni profile of the viscous operators on a static lattice column.
 
-    .venv/bin/python benchmarks/viscous_static_column.py [--heights 3 5 10 20]
+    .venv/bin/python benchmarks/viscous_static_column.py [--heights 3 5 10 20] [--plot PNG]
 
 No dynamics: a lattice column of H/dx liquid layers on four wall layers (h = 2 dx, eta = rho
 = dx = 1, 18 x 18 particles wide so the centre column has full lateral support), the
@@ -20,7 +20,9 @@ Operators: "4.38" (the Morris sum, walls at Adami's u~), "4.41" (the same divide
 at the free surface), "stress" (``viscosity="stress"``: the stress divergence with the walls
 at their odd image, parsph/physics/wall_image.py) and "stress_u~" (the stress divergence of
 the liquid pairs with the walls in the Morris sum at u~, the stress form before 2026-12-25);
-"stress:C" is the blend (1 - C) stress + C 4.38 of ``stress_blend = C``.
+"stress:C" is the blend (1 - C) stress + C 4.38 of ``stress_blend = C``, and "stab:C" the
+stress form with its stabiliser of weight C (``stress_stabilisation = C``,
+parsph.physics.flow.stress_stabiliser).
 docs/flow.md ("The stress form on a static column") has the table and what it shows.
 """
 import argparse
@@ -52,7 +54,7 @@ def column(layers, walls=4, half=9, h=2.0):
 def acceleration(form, x, species, ip, ind, h, u):
     """The viscous acceleration of ``form`` (see the module's doc) for velocities ``u``."""
     from parsph.physics.flow import (shepard_split, stress_divergence, viscous_accel,
-                                     viscous_stress, wall_velocity)
+                                     stress_stabiliser, viscous_stress, wall_velocity)
     from parsph.physics.wall_image import wall_image
 
     n = len(x)
@@ -67,7 +69,7 @@ def acceleration(form, x, species, ip, ind, h, u):
                       h, 3, f)
         return f
     imaged = np.zeros(n, np.int8)
-    if form == "stress":
+    if form == "stress" or form.startswith("stab:"):
         depth = np.where(liquid, 0.0, -x[:, 2])
         normal = np.zeros((n, 3))
         normal[~liquid, 2] = 1.0
@@ -76,8 +78,13 @@ def acceleration(form, x, species, ip, ind, h, u):
     sp = np.where(im, 0, species).astype(np.int8)
     M = np.zeros((n, 9))
     viscous_accel(x, one, one, one, u, uw, sp, S, 0.95, False, False, ip, ind, h, 3, f)
-    viscous_stress(x, one, one, np.where(im[:, None], uw, u), sp, ip, ind, h, 3, M)
+    s = float(form.split(":")[1]) if form.startswith("stab:") else 0.0
+    u_mix = np.where(im[:, None], uw, u)
+    G, L = np.zeros((n if s > 0 else 0, 9)), np.zeros((n if s > 0 else 0, 9))
+    viscous_stress(x, one, one, u_mix, sp, ip, ind, h, 3, M, G, L)
     stress_divergence(x, one, one, sp, M, ip, ind, h, 3, f)
+    if s > 0:
+        stress_stabiliser(x, one, one, one, u_mix, sp, G, L, ip, ind, h, 3, s, f)
     return f
 
 
@@ -129,9 +136,13 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--heights", type=int, nargs="+", default=[3, 5, 10, 20])
     ap.add_argument("--forms", nargs="+", default=list(FORMS),
-                    help=f"among {', '.join(FORMS)}, or stress:C (the blend of stress_blend = C)")
+                    help=f"among {', '.join(FORMS)}, or stress:C (the blend of stress_blend = C), "
+                    "or stab:C (stress_stabilisation = C)")
     ap.add_argument("--profiles", action="store_true", help="print the layers' velocities")
+    ap.add_argument("--plot", metavar="PNG", help="plot the error against H/dx and the "
+                    "profiles at the largest height")
     a = ap.parse_args(argv)
+    results = {}
     print("| H/dx | " + " | ".join(f"{f}: error, u_top/u_exact, min |eig|" for f in a.forms)
           + " |")
     print("|---" * (len(a.forms) + 1) + "|")
@@ -139,11 +150,42 @@ def main(argv=None):
         cells = []
         for f in a.forms:
             r = study(H, f)
+            results[H, f] = r
             cells.append(f"{100 * r['error']:.1f} %, {r['top']:.2f}, {r['eig_min']:.4f}")
             if a.profiles:
                 print(f"  {f} H={H}: u = {np.round(r['u'], 3).tolist()}; exact "
                       f"{np.round(r['exact'], 3).tolist()}", file=sys.stderr)
         print(f"| {H} | " + " | ".join(cells) + " |")
+    if a.plot:
+        plot(results, a.heights, a.forms, a.plot)
+
+
+def plot(results, heights, forms, path):
+    """Error against H/dx per operator (left) and the steady profiles at the largest H."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4))
+    for f in forms:
+        ax.loglog(heights, [100 * results[H, f]["error"] for H in heights], "o-", label=f)
+    ax.set_xlabel("liquid layers H/dx")
+    ax.set_ylabel("steady profile error [%]")
+    ax.legend(fontsize=8)
+    H = max(heights)
+    z = np.arange(H) + 0.5
+    bx.plot(results[H, forms[0]]["exact"], z, "k-", lw=2, label="exact")
+    for f in forms:
+        u = results[H, f]["u"]
+        if np.abs(u).max() < 3 * np.abs(results[H, f]["exact"]).max():   # not the zig-zag
+            bx.plot(u, z, "o", ms=3, label=f)
+    bx.set_xlabel("u_x tau / (eta dx)")
+    bx.set_ylabel("layer z / dx")
+    bx.set_title(f"H/dx = {H}", fontsize=9)
+    bx.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    print(f"wrote {path}")
 
 
 if __name__ == "__main__":

@@ -191,7 +191,9 @@ class Scene:
     density at free surfaces, or "stress" for the divergence of the Newtonian stress between
     liquid particles), ``stress_blend`` (with "stress": the share c of the Morris sum 4.38 in
     the viscous acceleration, (1 - c) stress form + c 4.38; 0, the default, is the stress form
-    alone, whose operator barely damps a layer-to-layer zig-zag, docs/flow.md), ``wall_pressure``
+    alone, whose operator barely damps a layer-to-layer zig-zag, docs/flow.md),
+    ``stress_stabilisation`` (with "stress": the weight s of a stabiliser that damps that
+    zig-zag and vanishes for linear fields, 0 = off; docs/flow.md), ``wall_pressure``
     ("hydrostatic": the wall rows of Eq. 4.68 with the body force, or "4.68" as printed),
     ``wall_relaxation`` (0.5: wall rows resist liquid entering the wall; 0 = off), ``shifting``
     (particle shifting coefficient A of Lind et al. 2012; 0 = off, the default),
@@ -267,7 +269,8 @@ class Scene:
                    "normal_threshold", "contact_angle", "contact_angle_solid", "monitor_every",
                    "pairwise_range", "marangoni_layer", "marangoni_delta", "shepard_scaling",
                    "laplace_smoothing", "csf_force", "csf_delta", "concave_guard",
-                   "nonwetting_normals", "solid_normals", "energy_budget", "stress_blend")
+                   "nonwetting_normals", "solid_normals", "energy_budget", "stress_blend",
+                   "stress_stabilisation")
 
     def __init__(self, name, *, physics, dx, end_time, h_over_dx=1.2, cfl=0.25, dim=3,
                  domain=None, periodic=(), max_steps=None, output_every=None, output_fields=None,
@@ -277,7 +280,7 @@ class Scene:
                  viscosity="4.38",
                  wall_pressure="hydrostatic", wall_relaxation=0.5, shifting=0.0,
                  shifting_surface="fixed", shifting_pairing=0.0, pressure_gradient="outer",
-                 energy_budget=False, stress_blend=0.0,
+                 energy_budget=False, stress_blend=0.0, stress_stabilisation=0.0,
                  heat_scheme="explicit", mushy_dT=2.0, dT_control=None, latent_smoothing="local",
                  interface_shepard=0.95, surface_flux=None, ambient_T=300.0,
                  ambient_pressure=101325.0, lasers=(), ray_density=100.0, laser_mesh_every=5,
@@ -323,6 +326,7 @@ class Scene:
         self.pressure_gradient = pressure_gradient
         self.energy_budget = energy_budget
         self.stress_blend = stress_blend
+        self.stress_stabilisation = stress_stabilisation
         self.heat_scheme = heat_scheme
         self.mushy_dT = mushy_dT
         self.dT_control = dT_control

@@ -13,8 +13,10 @@ Predictor-corrector step (Eqs. 4.58-4.61):
   particles' velocity replaced by Adami's extrapolation u~_w = 2 u_w - (1/S^l_a) sum_l V_l u_l W
   (4.70, 4.71), so walls are no-slip.  With ``viscosity="stress"`` (not in the thesis) the
   liquid pairs take the divergence of the Newtonian stress instead (``viscous_stress``,
-  ``stress_divergence``: exact dissipation, traction-free free surfaces; docs/flow.md) and
-  the wall neighbours keep the sum above.
+  ``stress_divergence``: exact dissipation, traction-free free surfaces; docs/flow.md), the
+  wall particles within the liquid's reach joining it at the odd image of the velocity
+  (``wall_image``) and other solid neighbours keeping the sum above; ``stress_stabilisation``
+  adds ``stress_stabiliser``, which damps the form's layer-to-layer zig-zag.
 * PPE rows, each multiplied by -1 so that the diagonal is positive:
   - liquid, S_a > threshold (bulk):  sum_b c_ab (p_a - p_b) = -sum_b (m_b/rho_a) u*_ab . grad W_ab / dt
     with c_ab = V_b 4/(rho_a + rho_b) F_ab                                            (4.48)
@@ -171,17 +173,22 @@ def viscous_accel(x, vol, rho, eta, u, uw, species, S, thr, numerical_density, l
 
 
 @njit(parallel=True)
-def viscous_stress(x, vol, eta, u, species, indptr, indices, h, dim, out):
+def viscous_stress(x, vol, eta, u, species, indptr, indices, h, dim, out, grad, corr):
     """M_a = sigma_a L_a for liquid particles (zero for others), flattened row-major into
     ``out`` (n, 9): the velocity gradient G_a = sum_b V_b (u_b - u_a) (x) L_a grad W_ab over
     liquid neighbours (Eqs. 4.13, 4.26: exact for a linear field at any arrangement, free
     surfaces included), the viscous stress sigma_a = eta_a (G_a + G_a^T) of a Newtonian
-    incompressible liquid, and the correction matrix L_a (4.27) over the same neighbours."""
+    incompressible liquid, and the correction matrix L_a (4.27) over the same neighbours.
+    G itself goes into ``grad`` (n, 9) and L into ``corr`` (n, 9), row-major, unless ``grad``
+    has no rows."""
     n = indptr.shape[0] - 1
     a = alpha(h, dim)
+    keep = grad.shape[0] > 0
     for i in prange(n):
         for k in range(9):
             out[i, k] = 0.0
+            if keep:
+                grad[i, k] = 0.0
         if species[i] != 0:
             continue
         m = np.zeros((3, 3))
@@ -216,6 +223,71 @@ def viscous_stress(x, vol, eta, u, species, indptr, indices, h, dim, out):
                 for l in range(3):
                     acc += (G[q, l] + G[l, q]) * L[l, k]
                 out[i, 3 * q + k] = eta[i] * acc
+                if keep:
+                    grad[i, 3 * q + k] = G[q, k]
+                    corr[i, 3 * q + k] = L[q, k]
+
+
+@njit(parallel=True)
+def stress_stabiliser(x, vol, rho, eta, u, species, grad, corr, indptr, indices, h, dim, s,
+                      out):
+    """Adds s (D_a - T_a) to ``out`` for liquid particles (``stress_stabilisation`` = s,
+    docs/flow.md): two Laplacians of the velocity, both exact (zero) for a linear field at any
+    arrangement, free surfaces included, that differ in what they see of a layer-to-layer
+    zig-zag, the stress form's near-null mode.  D_a is the Morris sum 4.38 made exact for
+    linear fields with the gradient G (and below the correction matrix L, owned rows) of
+    :func:`viscous_stress`,
+    sum_b V_b (eta_a + eta_b) / rho_a F_ab ((u_a - u_b) + G_a (x_b - x_a)) (F_ab of Eq. 4.19),
+    which damps the zig-zag as 4.38 does; T_a is the corrected divergence (4.26-4.27) of
+    eta G over the same neighbours, (1/rho_a) sum_k d_k (eta G)_qk, which, like the stress
+    form's two derivative passes, barely sees it.  In the bulk both tend to div(eta grad u)."""
+    n = indptr.shape[0] - 1
+    a = alpha(h, dim)
+    for i in prange(n):
+        if species[i] != 0:
+            continue
+        L = np.empty((3, 3))
+        for q in range(3):
+            for k in range(3):
+                L[q, k] = corr[i, 3 * q + k]
+        t0 = 0.0                  # sum_b ((eta G)_b - (eta G)_a)_qk (L_a V_b grad W_ab)_k
+        t1 = 0.0
+        t2 = 0.0
+        ms0 = 0.0                 # sum_b K_ab ((u_a - u_b) + G_a (x_b - x_a))
+        ms1 = 0.0
+        ms2 = 0.0
+        for p in range(indptr[i], indptr[i + 1]):
+            j = indices[p]
+            if species[j] != 0:
+                continue
+            d0, d1, d2, r = separation(x, i, j)
+            if r == 0.0:
+                continue
+            dwr = dw(r, h, a)
+            c = vol[j] * dwr / r
+            g0 = c * (L[0, 0] * d0 + L[0, 1] * d1 + L[0, 2] * d2)
+            g1 = c * (L[1, 0] * d0 + L[1, 1] * d1 + L[1, 2] * d2)
+            g2 = c * (L[2, 0] * d0 + L[2, 1] * d1 + L[2, 2] * d2)
+            t0 += ((eta[j] * grad[j, 0] - eta[i] * grad[i, 0]) * g0
+                   + (eta[j] * grad[j, 1] - eta[i] * grad[i, 1]) * g1
+                   + (eta[j] * grad[j, 2] - eta[i] * grad[i, 2]) * g2)
+            t1 += ((eta[j] * grad[j, 3] - eta[i] * grad[i, 3]) * g0
+                   + (eta[j] * grad[j, 4] - eta[i] * grad[i, 4]) * g1
+                   + (eta[j] * grad[j, 5] - eta[i] * grad[i, 5]) * g2)
+            t2 += ((eta[j] * grad[j, 6] - eta[i] * grad[i, 6]) * g0
+                   + (eta[j] * grad[j, 7] - eta[i] * grad[i, 7]) * g1
+                   + (eta[j] * grad[j, 8] - eta[i] * grad[i, 8]) * g2)
+            k_ab = vol[j] * (eta[i] + eta[j]) / rho[i] * f_ab(r, dwr, h)
+            # x_b - x_a = -(d0, d1, d2)
+            ms0 += k_ab * (u[i, 0] - u[j, 0] - grad[i, 0] * d0 - grad[i, 1] * d1
+                           - grad[i, 2] * d2)
+            ms1 += k_ab * (u[i, 1] - u[j, 1] - grad[i, 3] * d0 - grad[i, 4] * d1
+                           - grad[i, 5] * d2)
+            ms2 += k_ab * (u[i, 2] - u[j, 2] - grad[i, 6] * d0 - grad[i, 7] * d1
+                           - grad[i, 8] * d2)
+        out[i, 0] += s * (ms0 - t0 / rho[i])
+        out[i, 1] += s * (ms1 - t1 / rho[i])
+        out[i, 2] += s * (ms2 - t2 / rho[i])
 
 
 @njit(parallel=True)
@@ -501,6 +573,7 @@ class IncompressibleFlow(Term):
         self.numerical_density = self.viscosity == "4.41"
         self.stress_form = self.viscosity == "stress"
         self.stress_blend = getattr(scene, "stress_blend", 0.0)
+        self.stress_stabilisation = getattr(scene, "stress_stabilisation", 0.0)
         self.beta0 = lattice_beta(scene.h_over_dx, float(scene.dx), scene.dim)
         self.s_lattice = lattice_shepard(scene.h_over_dx)
         self.s_ref = self.s_lattice + 0.01
@@ -517,6 +590,8 @@ class IncompressibleFlow(Term):
             self.fields = dict(self.fields, visc_stress=(np.float64, 9),
                                wall_depth=(np.float64, 1), wall_normal=(np.float64, 3),
                                wall_imaged=(np.int8, 1))
+            if self._stabilised():      # the velocity gradient G for the stabiliser
+                self.fields = dict(self.fields, visc_grad=(np.float64, 9))
         self._wall_geometry = None
         if self._held():          # the rows' classification and the last step's free surface
             self.fields = dict(self.fields, shepard_row=(np.float64, 1),
@@ -634,6 +709,13 @@ class IncompressibleFlow(Term):
         if c > 0 and not self.stress_form:
             raise InputError("stress_blend", "0 unless viscosity = 'stress' (it blends the "
                              "stress form with 4.38)", repr(c))
+        s = self.stress_stabilisation
+        if isinstance(s, bool) or not isinstance(s, (int, float)) or not 0.0 <= s <= 1.0:
+            raise InputError("stress_stabilisation", "a weight in [0, 1] of the stress form's "
+                             "stabiliser (0 = off)", repr(s))
+        if s > 0 and not self.stress_form:
+            raise InputError("stress_stabilisation", "0 unless viscosity = 'stress' (it "
+                             "stabilises the stress form)", repr(s))
         if self.stress_form:
             from .wall_image import wall_geometry
 
@@ -821,7 +903,9 @@ class IncompressibleFlow(Term):
         """The viscous acceleration of ``viscosity="stress"``: the stress divergence over the
         liquid and the wall particles that carry the odd image of its velocity
         (:mod:`parsph.physics.wall_image`); the Morris sum 4.38 with u~ over the other
-        non-liquid neighbours (solid particles, walls out of the liquid's reach)."""
+        non-liquid neighbours (solid particles, walls out of the liquid's reach); with
+        ``stress_stabilisation`` = s > 0, plus :func:`stress_stabiliser` (its gradient G in
+        the field ``visc_grad``, whose ghosts it refreshes)."""
         from .wall_image import wall_image
 
         wall_image(p["x"], p["vol"], p["u"], p["species"], p["wall_depth"], p["wall_normal"],
@@ -835,11 +919,24 @@ class IncompressibleFlow(Term):
         viscous_accel(p["x"], p["vol"], p["rho"], p["eta"], p["u"], p["u_wall"], sp,
                       p["shepard"], self.thr, self.numerical_density, False,
                       nb.indptr, nb.indices, h, dim, acc)
+        s = float(self.stress_stabilisation) if self._stabilised() else 0.0
+        grad = p["visc_grad"][:n] if s > 0 else np.empty((0, 9))
+        corr = np.empty((n, 9)) if s > 0 else grad        # L, owned rows only
         viscous_stress(p["x"], p["vol"], p["eta"], u_mix, sp, nb.indptr, nb.indices, h, dim,
-                       p["visc_stress"][:n])
-        ctx.refresh(["visc_stress"])
+                       p["visc_stress"][:n], grad, corr)
+        ctx.refresh(["visc_stress"] + (["visc_grad"] if s > 0 else []))
         stress_divergence(p["x"], p["vol"], p["rho"], sp, p["visc_stress"], nb.indptr,
                           nb.indices, h, dim, acc)
+        if s > 0:
+            stress_stabiliser(p["x"], p["vol"], p["rho"], p["eta"], u_mix, sp, p["visc_grad"],
+                              corr, nb.indptr, nb.indices, h, dim, s, acc)
+
+    def _stabilised(self):
+        """Whether the stress form takes :func:`stress_stabiliser` (a number > 0; a bad
+        value is left for ``check`` to reject)."""
+        s = self.stress_stabilisation
+        return (self.stress_form and isinstance(s, (int, float)) and not isinstance(s, bool)
+                and s > 0)
 
     def _add_work(self, ctx, p, liquid, dt, a_visc, a_int, a_p):
         """The step's work of each acceleration, m_a u_mid,a . a dt summed over the liquid with

@@ -65,14 +65,17 @@ OSC = ROOT / "cases" / "validation" / "drop_oscillation.py"
      ("curvature", "n_sf")),
     (CAVITY, {"L_over_dx": 24.0, "ny": 8}, ("f_marangoni", "T")),
     (CAVITY, {"L_over_dx": 24.0, "ny": 8, "viscosity": "stress"}, ("u_wall", "visc_stress")),
+    (CAVITY, {"L_over_dx": 24.0, "ny": 8, "viscosity": "stress", "stress_stabilisation": 0.1},
+     ("visc_grad",)),
     (OSC, {"resolution": 6.0, "energy_budget": True}, ("p",)),
 ], ids=["wetting_60", "wetting_120", "wetting_120_all", "wetting_60_boundary",
         "wetting_60_raw_solid_normals", "marangoni", "marangoni_stress_wall_image",
-        "csf_stress_viscosity"])
+        "marangoni_stress_stabilised", "csf_stress_viscosity"])
 def test_wetting_and_marangoni_one_vs_two_ranks(shared_tmp, case, sets, fields):
     """Wetting (solid normals, the contact-line set, temporary solid normals: more ghost fields),
     Marangoni (T's ghosts, the one-layer selection; with the stress form, the walls' odd image
-    and its ghosts, whose slab cut crosses the floor) and the oscillating CSF drop with the
+    and its ghosts, whose slab cut crosses the floor; with its stabiliser, the gradient's
+    ghosts) and the oscillating CSF drop with the
     viscous stress divergence (its sigma L ghosts; and the energy budget, whose sums are
     reductions) for 6 steps on one and two ranks:
     velocities and the term's fields agree to the solver's tolerance."""
