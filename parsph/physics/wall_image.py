@@ -33,12 +33,16 @@ from ..scene import SPECIES
 WALL = SPECIES["wall"]
 LIQUID = SPECIES["liquid"]
 
+# Sites per block of the distance transform: about 90 MB of work arrays (the distances and
+# three index arrays), whatever the domain's size.
+EDT_CELLS = 1 << 22
 
-def wall_geometry(scene, generated):
+
+def wall_geometry(scene, generated, cells=EDT_CELLS):
     """(depth, normal) of every generated particle: d_b [m] and the unit n_b for wall
-    particles, 0 elsewhere (see the module's doc)."""
-    from scipy.ndimage import distance_transform_edt
-
+    particles, 0 elsewhere (see the module's doc).  The transform runs in blocks of about
+    ``cells`` sites (:func:`nearest_free`); wall particles deeper than r_max + 2 dx, which
+    never have a liquid neighbour, then get that depth and no normal."""
     x = generated["x"]
     species = generated["species"]
     n = len(x)
@@ -65,13 +69,50 @@ def wall_geometry(scene, generated):
     grid = np.pad(grid, [(reach, reach) if ax in per else (0, 0) for ax in range(3)], mode="wrap")
     padded = np.pad(grid, [(0, 0) if ax in per else (reach, reach) for ax in range(3)],
                     constant_values=True)            # outside the domain: wall
-    dist, inds = distance_transform_edt(padded, return_indices=True)
-    c = tuple((idx[wall] + reach).T)
-    depth[wall] = dist[c] * dx - 0.5 * dx
-    near = np.stack([inds[k][c] for k in range(3)], axis=1) - (idx[wall] + reach)
+    sites = idx[wall] + reach
+    dist, near = nearest_free(padded, sites, reach, cells)
+    depth[wall] = dist * dx - 0.5 * dx
+    near = near - sites
     length = np.linalg.norm(near, axis=1)
     normal[wall] = near / np.maximum(length, 1e-300)[:, None]
+    deep = ~np.isfinite(dist)       # farther than `reach` from any free site: never imaged
+    depth[np.flatnonzero(wall)[deep]] = (reach + 0.5) * dx
+    normal[np.flatnonzero(wall)[deep]] = 0.0
     return depth, normal
+
+
+def nearest_free(grid, sites, margin, cells=EDT_CELLS):
+    """(distance, index) of the nearest free (False) site of the boolean ``grid`` for each
+    of ``sites`` (k, 3): scipy's Euclidean distance transform over blocks of planes along
+    axis 0, each with ``margin`` planes of the grid on either side, so that the answer is
+    exact wherever that distance is at most ``margin`` (and the blocks' work arrays stay near
+    ``cells`` sites).  Sites with no free site within ``margin`` of their block get inf and
+    index 0; a grid of at most ``cells`` sites is one block, the plain transform."""
+    from scipy.ndimage import distance_transform_edt
+
+    n0 = grid.shape[0]
+    plane = max(int(np.prod(grid.shape[1:])), 1)
+    step = n0 if grid.size <= cells else max(cells // plane - 2 * margin, 1)
+    dist = np.full(len(sites), np.inf)
+    near = np.zeros((len(sites), 3), np.int64)
+    for a in range(0, n0, step):
+        sel = np.flatnonzero((sites[:, 0] >= a) & (sites[:, 0] < a + step))
+        if len(sel) == 0:
+            continue
+        lo, hi = (0, n0) if step == n0 else (max(a - margin, 0), min(a + step + margin, n0))
+        block = grid[lo:hi]
+        if block.all():           # no free site at all: every one of these is deep
+            continue
+        d, inds = distance_transform_edt(block, return_indices=True)
+        c = sites[sel].copy()
+        c[:, 0] -= lo
+        c = tuple(c.T)
+        got = d[c]
+        ok = got <= margin if step != n0 else np.ones(len(sel), bool)
+        dist[sel[ok]] = got[ok]
+        near[sel[ok]] = np.stack([inds[k][c][ok] for k in range(3)], axis=1)
+        near[sel[ok], 0] += lo
+    return dist, near
 
 
 @njit(parallel=True)

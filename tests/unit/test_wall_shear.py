@@ -171,3 +171,34 @@ def test_wall_geometry_of_the_marangoni_cavity():
     assert np.allclose(depth[left | right] / dx, 0.5)
     assert np.allclose(normal[left], [1, 0, 0]) and np.allclose(normal[right], [-1, 0, 0])
     assert np.abs(normal[wall, 1]).max() == 0.0
+
+
+def test_nearest_free_in_blocks_is_the_plain_transform_within_its_margin():
+    """The distance transform in blocks of planes (``nearest_free``, which bounds
+    ``wall_geometry``'s memory on a large domain) against scipy's on the whole grid: a grid of
+    thick random walls (70 % wall), blocks of 600 sites (one to two planes plus the margin
+    of 3 either side): every site within 3 of a free site gets the same distance and the
+    same nearest site (ties included), every farther one inf; and the cavity's depths and
+    normals are the same in blocks of 5,000 sites as in one."""
+    from mpi4py import MPI
+    from scipy.ndimage import distance_transform_edt
+
+    from parsph.api import prepare_case
+    from parsph.physics.wall_image import nearest_free, wall_geometry
+    from tests.helpers import ROOT
+
+    grid = np.random.default_rng(3).random((40, 17, 23)) < 0.7
+    grid[:, :8, :] = True                       # a slab with no free site near its middle
+    sites = np.argwhere(grid)
+    d_all, i_all = distance_transform_edt(grid, return_indices=True)
+    d, near = nearest_free(grid, sites, 3, cells=600)
+    full = d_all[tuple(sites.T)]
+    within = full <= 3
+    assert within.sum() > 1000 and (~within).sum() > 100
+    assert np.array_equal(d[within], full[within]) and np.all(np.isinf(d[~within]))
+    assert np.array_equal(near[within], np.stack([i[tuple(sites.T)] for i in i_all], 1)[within])
+    prep = prepare_case(ROOT / "cases" / "validation" / "marangoni_cavity.py", MPI.COMM_SELF,
+                        sets={"L_over_dx": 40, "ny": 8, "viscosity": "stress"})
+    one, blocks = wall_geometry(prep.scene, prep.generated), wall_geometry(
+        prep.scene, prep.generated, cells=5000)
+    assert np.array_equal(one[0], blocks[0]) and np.array_equal(one[1], blocks[1])
