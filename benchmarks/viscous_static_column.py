@@ -22,7 +22,7 @@ at their odd image, parsph/physics/wall_image.py) and "stress_u~" (the stress di
 the liquid pairs with the walls in the Morris sum at u~, the stress form before 2026-12-25);
 "stress:C" is the blend (1 - C) stress + C 4.38 of ``stress_blend = C``, and "stab:C" the
 stress form with its stabiliser of weight C (``stress_stabilisation = C``,
-parsph.physics.flow.stress_stabiliser).
+parsph.physics.flow.stress_divergence).
 docs/flow.md ("The stress form on a static column") has the table and what it shows.
 """
 import argparse
@@ -54,7 +54,7 @@ def column(layers, walls=4, half=9, h=2.0):
 def acceleration(form, x, species, ip, ind, h, u):
     """The viscous acceleration of ``form`` (see the module's doc) for velocities ``u``."""
     from parsph.physics.flow import (shepard_split, stress_divergence, viscous_accel,
-                                     stress_stabiliser, viscous_stress, wall_velocity)
+                                     viscous_stress, wall_velocity)
     from parsph.physics.wall_image import wall_image
 
     n = len(x)
@@ -82,9 +82,7 @@ def acceleration(form, x, species, ip, ind, h, u):
     u_mix = np.where(im[:, None], uw, u)
     G, L = np.zeros((n if s > 0 else 0, 9)), np.zeros((n if s > 0 else 0, 9))
     viscous_stress(x, one, one, u_mix, sp, ip, ind, h, 3, M, G, L)
-    stress_divergence(x, one, one, sp, M, ip, ind, h, 3, f)
-    if s > 0:
-        stress_stabiliser(x, one, one, one, u_mix, sp, G, L, ip, ind, h, 3, s, f)
+    stress_divergence(x, one, one, one, u_mix, sp, M, G, L, s, ip, ind, h, 3, f)
     return f
 
 

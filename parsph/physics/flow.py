@@ -16,7 +16,7 @@ Predictor-corrector step (Eqs. 4.58-4.61):
   ``stress_divergence``: exact dissipation, traction-free free surfaces; docs/flow.md), the
   wall particles within the liquid's reach joining it at the odd image of the velocity
   (``wall_image``) and other solid neighbours keeping the sum above; ``stress_stabilisation``
-  adds ``stress_stabiliser``, which damps the form's layer-to-layer zig-zag.
+  adds a stabiliser to ``stress_divergence``, which damps the form's layer-to-layer zig-zag.
 * PPE rows, each multiplied by -1 so that the diagonal is positive:
   - liquid, S_a > threshold (bulk):  sum_b c_ab (p_a - p_b) = -sum_b (m_b/rho_a) u*_ab . grad W_ab / dt
     with c_ab = V_b 4/(rho_a + rho_b) F_ab                                            (4.48)
@@ -229,27 +229,38 @@ def viscous_stress(x, vol, eta, u, species, indptr, indices, h, dim, out, grad, 
 
 
 @njit(parallel=True)
-def stress_stabiliser(x, vol, rho, eta, u, species, grad, corr, indptr, indices, h, dim, s,
+def stress_divergence(x, vol, rho, eta, u, species, M, grad, corr, s, indptr, indices, h, dim,
                       out):
-    """Adds s (D_a - T_a) to ``out`` for liquid particles (``stress_stabilisation`` = s,
-    docs/flow.md): two Laplacians of the velocity, both exact (zero) for a linear field at any
-    arrangement, free surfaces included, that differ in what they see of a layer-to-layer
-    zig-zag, the stress form's near-null mode.  D_a is the Morris sum 4.38 made exact for
-    linear fields with the gradient G (and below the correction matrix L, owned rows) of
-    :func:`viscous_stress`,
+    """Adds (1/rho_a) sum_b V_b (M_a + M_b) grad W_ab over liquid neighbours to ``out``: the
+    divergence of the viscous stress in the form whose work is exactly -sum_a V_a
+    sigma_a : G_a (M = sigma L from :func:`viscous_stress`), so the discrete dissipation is
+    2 eta e:e and a free surface, whose missing neighbours carry no stress, is traction-free.
+
+    With s > 0 (``stress_stabilisation``, docs/flow.md) it then adds s (D_a - T_a), in the
+    same pair loop: two Laplacians of the velocity, both exact (zero) for a linear field at
+    any arrangement, free surfaces included, that differ in what they see of a
+    layer-to-layer zig-zag, the stress form's near-null mode.  D_a is the Morris sum 4.38
+    made exact for linear fields with the gradient G (``grad``, ghosts included) and the
+    correction matrix L (``corr``, owned rows) of :func:`viscous_stress`,
     sum_b V_b (eta_a + eta_b) / rho_a F_ab ((u_a - u_b) + G_a (x_b - x_a)) (F_ab of Eq. 4.19),
     which damps the zig-zag as 4.38 does; T_a is the corrected divergence (4.26-4.27) of
-    eta G over the same neighbours, (1/rho_a) sum_k d_k (eta G)_qk, which, like the stress
-    form's two derivative passes, barely sees it.  In the bulk both tend to div(eta grad u)."""
+    eta G over the same neighbours, (1/rho_a) sum_b V_b ((eta G)_b - (eta G)_a) L_a grad W_ab,
+    which, like the stress form's two derivative passes, barely sees it.  In the bulk both
+    tend to div(eta grad u).  With s = 0, ``eta``, ``u``, ``grad`` and ``corr`` are not read."""
     n = indptr.shape[0] - 1
     a = alpha(h, dim)
+    stab = s > 0.0
     for i in prange(n):
         if species[i] != 0:
             continue
-        L = np.empty((3, 3))
-        for q in range(3):
-            for k in range(3):
-                L[q, k] = corr[i, 3 * q + k]
+        f0 = 0.0
+        f1 = 0.0
+        f2 = 0.0
+        L = np.zeros((3, 3))
+        if stab:
+            for q in range(3):
+                for k in range(3):
+                    L[q, k] = corr[i, 3 * q + k]
         t0 = 0.0                  # sum_b ((eta G)_b - (eta G)_a)_qk (L_a V_b grad W_ab)_k
         t1 = 0.0
         t2 = 0.0
@@ -265,6 +276,12 @@ def stress_stabiliser(x, vol, rho, eta, u, species, grad, corr, indptr, indices,
                 continue
             dwr = dw(r, h, a)
             c = vol[j] * dwr / r
+            w0, w1, w2 = c * d0, c * d1, c * d2
+            f0 += (M[i, 0] + M[j, 0]) * w0 + (M[i, 1] + M[j, 1]) * w1 + (M[i, 2] + M[j, 2]) * w2
+            f1 += (M[i, 3] + M[j, 3]) * w0 + (M[i, 4] + M[j, 4]) * w1 + (M[i, 5] + M[j, 5]) * w2
+            f2 += (M[i, 6] + M[j, 6]) * w0 + (M[i, 7] + M[j, 7]) * w1 + (M[i, 8] + M[j, 8]) * w2
+            if not stab:
+                continue
             g0 = c * (L[0, 0] * d0 + L[0, 1] * d1 + L[0, 2] * d2)
             g1 = c * (L[1, 0] * d0 + L[1, 1] * d1 + L[1, 2] * d2)
             g2 = c * (L[2, 0] * d0 + L[2, 1] * d1 + L[2, 2] * d2)
@@ -285,40 +302,13 @@ def stress_stabiliser(x, vol, rho, eta, u, species, grad, corr, indptr, indices,
                            - grad[i, 5] * d2)
             ms2 += k_ab * (u[i, 2] - u[j, 2] - grad[i, 6] * d0 - grad[i, 7] * d1
                            - grad[i, 8] * d2)
-        out[i, 0] += s * (ms0 - t0 / rho[i])
-        out[i, 1] += s * (ms1 - t1 / rho[i])
-        out[i, 2] += s * (ms2 - t2 / rho[i])
-
-
-@njit(parallel=True)
-def stress_divergence(x, vol, rho, species, M, indptr, indices, h, dim, out):
-    """Adds (1/rho_a) sum_b V_b (M_a + M_b) grad W_ab over liquid neighbours to ``out``: the
-    divergence of the viscous stress in the form whose work is exactly -sum_a V_a
-    sigma_a : G_a (M = sigma L from :func:`viscous_stress`), so the discrete dissipation is
-    2 eta e:e and a free surface, whose missing neighbours carry no stress, is traction-free."""
-    n = indptr.shape[0] - 1
-    a = alpha(h, dim)
-    for i in prange(n):
-        if species[i] != 0:
-            continue
-        f0 = 0.0
-        f1 = 0.0
-        f2 = 0.0
-        for p in range(indptr[i], indptr[i + 1]):
-            j = indices[p]
-            if species[j] != 0:
-                continue
-            d0, d1, d2, r = separation(x, i, j)
-            if r == 0.0:
-                continue
-            c = vol[j] * dw(r, h, a) / r
-            w0, w1, w2 = c * d0, c * d1, c * d2
-            f0 += (M[i, 0] + M[j, 0]) * w0 + (M[i, 1] + M[j, 1]) * w1 + (M[i, 2] + M[j, 2]) * w2
-            f1 += (M[i, 3] + M[j, 3]) * w0 + (M[i, 4] + M[j, 4]) * w1 + (M[i, 5] + M[j, 5]) * w2
-            f2 += (M[i, 6] + M[j, 6]) * w0 + (M[i, 7] + M[j, 7]) * w1 + (M[i, 8] + M[j, 8]) * w2
         out[i, 0] += f0 / rho[i]
         out[i, 1] += f1 / rho[i]
         out[i, 2] += f2 / rho[i]
+        if stab:
+            out[i, 0] += s * (ms0 - t0 / rho[i])
+            out[i, 1] += s * (ms1 - t1 / rho[i])
+            out[i, 2] += s * (ms2 - t2 / rho[i])
 
 
 @njit(inline="always")
@@ -702,20 +692,16 @@ class IncompressibleFlow(Term):
         if self.g.shape != (3,) or not np.all(np.isfinite(self.g)):
             raise InputError("gravity", "three finite components (or a function of t giving "
                              "them)", tuple(np.ravel(self.g)))
-        c = self.stress_blend
-        if isinstance(c, bool) or not isinstance(c, (int, float)) or not 0.0 <= c <= 1.0:
-            raise InputError("stress_blend", "a share in [0, 1] of the Morris sum 4.38 mixed "
-                             "into the stress form", repr(c))
-        if c > 0 and not self.stress_form:
-            raise InputError("stress_blend", "0 unless viscosity = 'stress' (it blends the "
-                             "stress form with 4.38)", repr(c))
-        s = self.stress_stabilisation
-        if isinstance(s, bool) or not isinstance(s, (int, float)) or not 0.0 <= s <= 1.0:
-            raise InputError("stress_stabilisation", "a weight in [0, 1] of the stress form's "
-                             "stabiliser (0 = off)", repr(s))
-        if s > 0 and not self.stress_form:
-            raise InputError("stress_stabilisation", "0 unless viscosity = 'stress' (it "
-                             "stabilises the stress form)", repr(s))
+        for name, what in (("stress_blend", "a share in [0, 1] of the Morris sum 4.38 mixed "
+                                            "into the stress form"),
+                           ("stress_stabilisation", "a weight in [0, 1] of the stress form's "
+                                                    "stabiliser (0 = off)")):
+            c = getattr(self, name)
+            if isinstance(c, bool) or not isinstance(c, (int, float)) or not 0.0 <= c <= 1.0:
+                raise InputError(name, what, repr(c))
+            if c > 0 and not self.stress_form:
+                raise InputError(name, "0 unless viscosity = 'stress' (it modifies the stress "
+                                 "form)", repr(c))
         if self.stress_form:
             from .wall_image import wall_geometry
 
@@ -904,8 +890,8 @@ class IncompressibleFlow(Term):
         liquid and the wall particles that carry the odd image of its velocity
         (:mod:`parsph.physics.wall_image`); the Morris sum 4.38 with u~ over the other
         non-liquid neighbours (solid particles, walls out of the liquid's reach); with
-        ``stress_stabilisation`` = s > 0, plus :func:`stress_stabiliser` (its gradient G in
-        the field ``visc_grad``, whose ghosts it refreshes)."""
+        ``stress_stabilisation`` = s > 0, plus the stabiliser of :func:`stress_divergence` (its
+        gradient G in the field ``visc_grad``, whose ghosts it refreshes)."""
         from .wall_image import wall_image
 
         wall_image(p["x"], p["vol"], p["u"], p["species"], p["wall_depth"], p["wall_normal"],
@@ -925,15 +911,13 @@ class IncompressibleFlow(Term):
         viscous_stress(p["x"], p["vol"], p["eta"], u_mix, sp, nb.indptr, nb.indices, h, dim,
                        p["visc_stress"][:n], grad, corr)
         ctx.refresh(["visc_stress"] + (["visc_grad"] if s > 0 else []))
-        stress_divergence(p["x"], p["vol"], p["rho"], sp, p["visc_stress"], nb.indptr,
-                          nb.indices, h, dim, acc)
-        if s > 0:
-            stress_stabiliser(p["x"], p["vol"], p["rho"], p["eta"], u_mix, sp, p["visc_grad"],
-                              corr, nb.indptr, nb.indices, h, dim, s, acc)
+        stress_divergence(p["x"], p["vol"], p["rho"], p["eta"], u_mix, sp, p["visc_stress"],
+                          p["visc_grad"] if s > 0 else grad, corr, s, nb.indptr, nb.indices,
+                          h, dim, acc)
 
     def _stabilised(self):
-        """Whether the stress form takes :func:`stress_stabiliser` (a number > 0; a bad
-        value is left for ``check`` to reject)."""
+        """Whether the stress form takes the stabiliser of :func:`stress_divergence` (a
+        number > 0; a bad value is left for ``check`` to reject)."""
         s = self.stress_stabilisation
         return (self.stress_form and isinstance(s, (int, float)) and not isinstance(s, bool)
                 and s > 0)

@@ -11,7 +11,7 @@ from mpi4py import MPI
 
 from parsph.api import prepare_case
 from parsph.kernels import SUPPORT, build_neighbours
-from parsph.physics.flow import stress_divergence, stress_stabiliser, viscous_stress
+from parsph.physics.flow import stress_divergence, viscous_stress
 from tests.helpers import ROOT, load_benchmark
 
 E = np.array([[2.0, 0.3, 0.0], [0.1, -1.0, 0.2], [0.0, 0.4, -1.0]])    # trace 0
@@ -33,7 +33,8 @@ def _apply(x, ip, ind, vol, species, h, eta=1.0, rho=1.0):
     M = np.zeros((n, 9))
     viscous_stress(x, vol, np.full(n, eta), u, species, ip, ind, h, 3, M, np.empty((0, 9)), np.empty((0, 9)))
     f = np.zeros((n, 3))
-    stress_divergence(x, vol, np.full(n, rho), species, M, ip, ind, h, 3, f)
+    stress_divergence(x, vol, np.full(n, rho), np.full(n, eta), u, species, M, M, M, 0.0, ip,
+                      ind, h, 3, f)
     return u, M, f
 
 
@@ -111,10 +112,12 @@ def test_static_column_with_the_blend():
 
 def _stabiliser(x, ip, ind, vol, sp, h, u):
     n = len(x)
-    M, G, L, f = np.zeros((n, 9)), np.zeros((n, 9)), np.zeros((n, 9)), np.zeros((n, 3))
+    M, G, L = np.zeros((n, 9)), np.zeros((n, 9)), np.zeros((n, 9))
     viscous_stress(x, vol, np.ones(n), u, sp, ip, ind, h, 3, M, G, L)
-    stress_stabiliser(x, vol, np.ones(n), np.ones(n), u, sp, G, L, ip, ind, h, 3, 1.0, f)
-    return f
+    f0, f1 = np.zeros((n, 3)), np.zeros((n, 3))       # the stress form without and with
+    for s, f in ((0.0, f0), (1.0, f1)):
+        stress_divergence(x, vol, np.ones(n), np.ones(n), u, sp, M, G, L, s, ip, ind, h, 3, f)
+    return f1 - f0
 
 
 def test_stabiliser_vanishes_for_a_linear_field():
@@ -156,10 +159,8 @@ def test_stabiliser_is_almost_dissipative():
             M, G, L, f = (np.zeros((n, 9)), np.zeros((n, 9)), np.zeros((n, 9)),
                           np.zeros((n, 3)))
             viscous_stress(x, vol, np.ones(n), u, sp, ip, ind, h, 3, M, G, L)
-            stress_divergence(x, vol, np.ones(n), sp, M, ip, ind, h, 3, f)
-            if s > 0:
-                stress_stabiliser(x, vol, np.ones(n), np.ones(n), u, sp, G, L, ip, ind, h, 3,
-                                  s, f)
+            stress_divergence(x, vol, np.ones(n), np.ones(n), u, sp, M, G, L, s, ip, ind, h, 3,
+                              f)
             A[:, k] = f.ravel()
         B = np.repeat(vol, 3)[:, None] * A
         return np.linalg.eigvalsh(0.5 * (B + B.T))

@@ -97,7 +97,7 @@ def _stress_form(profile, image=True):
     f, M = np.zeros((n, 3)), np.zeros((n, 9))
     viscous_accel(x, one, one, one, u, uw, sp, S, 0.95, False, False, ip, ind, h, 3, f)
     viscous_stress(x, one, one, u_mix, sp, ip, ind, h, 3, M, np.empty((0, 9)), np.empty((0, 9)))
-    stress_divergence(x, one, one, sp, M, ip, ind, h, 3, f)
+    stress_divergence(x, one, one, one, u_mix, sp, M, M, M, 0.0, ip, ind, h, 3, f)
     return x, f, centre, uw, im
 
 
