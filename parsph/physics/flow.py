@@ -256,11 +256,6 @@ def stress_divergence(x, vol, rho, eta, u, species, M, grad, corr, s, indptr, in
         f0 = 0.0
         f1 = 0.0
         f2 = 0.0
-        L = np.zeros((3, 3))
-        if stab:
-            for q in range(3):
-                for k in range(3):
-                    L[q, k] = corr[i, 3 * q + k]
         t0 = 0.0                  # sum_b ((eta G)_b - (eta G)_a)_qk (L_a V_b grad W_ab)_k
         t1 = 0.0
         t2 = 0.0
@@ -282,9 +277,9 @@ def stress_divergence(x, vol, rho, eta, u, species, M, grad, corr, s, indptr, in
             f2 += (M[i, 6] + M[j, 6]) * w0 + (M[i, 7] + M[j, 7]) * w1 + (M[i, 8] + M[j, 8]) * w2
             if not stab:
                 continue
-            g0 = c * (L[0, 0] * d0 + L[0, 1] * d1 + L[0, 2] * d2)
-            g1 = c * (L[1, 0] * d0 + L[1, 1] * d1 + L[1, 2] * d2)
-            g2 = c * (L[2, 0] * d0 + L[2, 1] * d1 + L[2, 2] * d2)
+            g0 = c * (corr[i, 0] * d0 + corr[i, 1] * d1 + corr[i, 2] * d2)     # L_a grad W
+            g1 = c * (corr[i, 3] * d0 + corr[i, 4] * d1 + corr[i, 5] * d2)
+            g2 = c * (corr[i, 6] * d0 + corr[i, 7] * d1 + corr[i, 8] * d2)
             t0 += ((eta[j] * grad[j, 0] - eta[i] * grad[i, 0]) * g0
                    + (eta[j] * grad[j, 1] - eta[i] * grad[i, 1]) * g1
                    + (eta[j] * grad[j, 2] - eta[i] * grad[i, 2]) * g2)
@@ -905,15 +900,14 @@ class IncompressibleFlow(Term):
         viscous_accel(p["x"], p["vol"], p["rho"], p["eta"], p["u"], p["u_wall"], sp,
                       p["shepard"], self.thr, self.numerical_density, False,
                       nb.indptr, nb.indices, h, dim, acc)
-        s = float(self.stress_stabilisation) if self._stabilised() else 0.0
-        grad = p["visc_grad"][:n] if s > 0 else np.empty((0, 9))
+        s = float(self.stress_stabilisation)           # checked: 0 <= s <= 1
+        grad = p["visc_grad"] if s > 0 else np.empty((0, 9))
         corr = np.empty((n, 9)) if s > 0 else grad        # L, owned rows only
         viscous_stress(p["x"], p["vol"], p["eta"], u_mix, sp, nb.indptr, nb.indices, h, dim,
-                       p["visc_stress"][:n], grad, corr)
+                       p["visc_stress"][:n], grad[:n], corr)
         ctx.refresh(["visc_stress"] + (["visc_grad"] if s > 0 else []))
         stress_divergence(p["x"], p["vol"], p["rho"], p["eta"], u_mix, sp, p["visc_stress"],
-                          p["visc_grad"] if s > 0 else grad, corr, s, nb.indptr, nb.indices,
-                          h, dim, acc)
+                          grad, corr, s, nb.indptr, nb.indices, h, dim, acc)
 
     def _stabilised(self):
         """Whether the stress form takes the stabiliser of :func:`stress_divergence` (a

@@ -75,9 +75,9 @@ def wall_geometry(scene, generated, cells=EDT_CELLS):
     near = near - sites
     length = np.linalg.norm(near, axis=1)
     normal[wall] = near / np.maximum(length, 1e-300)[:, None]
-    deep = ~np.isfinite(dist)       # farther than `reach` from any free site: never imaged
-    depth[np.flatnonzero(wall)[deep]] = (reach + 0.5) * dx
-    normal[np.flatnonzero(wall)[deep]] = 0.0
+    deep = np.flatnonzero(wall)[~np.isfinite(dist)]    # no free site within reach: never imaged
+    depth[deep] = (reach + 0.5) * dx
+    normal[deep] = 0.0
     return depth, normal
 
 
@@ -99,7 +99,7 @@ def nearest_free(grid, sites, margin, cells=EDT_CELLS):
         sel = np.flatnonzero((sites[:, 0] >= a) & (sites[:, 0] < a + step))
         if len(sel) == 0:
             continue
-        lo, hi = (0, n0) if step == n0 else (max(a - margin, 0), min(a + step + margin, n0))
+        lo, hi = max(a - margin, 0), min(a + step + margin, n0)
         block = grid[lo:hi]
         if block.all():           # no free site at all: every one of these is deep
             continue
